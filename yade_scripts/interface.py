@@ -16,12 +16,16 @@ class InterfaceParameters:
     shear_stiffness_N_per_m3: k_s,sj, shear force per area per slip (N/m^3).
     friction_coefficient: mu (-).
     cohesion_Pa: c_sj, shear strength at zero normal stress (Pa).
+    cohesion_breaks_on_slip: brittle cohesion (PFC's bonded smooth joint): a contact loses
+        its cohesion when it first slips or opens, and only contacts present when the bolt
+        is installed have any. False: Mohr-Coulomb with cohesion kept while slipping.
     """
 
     normal_stiffness_N_per_m3: float
     shear_stiffness_N_per_m3: float
     friction_coefficient: float
     cohesion_Pa: float = 0.0
+    cohesion_breaks_on_slip: bool = False
 
     def __post_init__(self):
         require_positive("interface normal_stiffness_N_per_m3", self.normal_stiffness_N_per_m3,
@@ -52,7 +56,8 @@ class InterfaceParameters:
         from . import _pim
         return _pim.InterfaceParameters(self.normal_stiffness_N_per_m3,
                                         self.shear_stiffness_N_per_m3,
-                                        self.friction_coefficient, self.cohesion_Pa)
+                                        self.friction_coefficient, self.cohesion_Pa,
+                                        bool(self.cohesion_breaks_on_slip))
 
 
 @dataclass(frozen=True)

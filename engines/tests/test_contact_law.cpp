@@ -53,6 +53,34 @@ static void slip_at_coulomb_limit_keeps_direction() {
     }
 }
 
+// Brittle cohesion: the first slip breaks the bond, friction alone carries on; a kept
+// (plastic) cohesion carries c A + mu F_n throughout.
+static void brittle_cohesion_breaks_at_first_slip() {
+    InterfaceParameters p = kParams;
+    p.cohesion = 2.0e5;
+    p.cohesion_breaks_on_slip = true;
+    ContactForce c;
+    update_contact(c, p, kArea, 1e-4, kNone);
+    const double peak = p.friction_coefficient * c.normal_force + p.cohesion * kArea;
+    const double step = 0.2 * peak / (p.shear_stiffness * kArea);
+    double largest = 0.0;
+    for (int i = 0; i < 10; ++i) {
+        update_contact(c, p, kArea, 0.0, step * kAlongX);
+        largest = std::max(largest, norm(c.shear_force));
+    }
+    CHECK(!c.bonded && c.slipping);
+    CHECK(largest <= peak * (1 + 1e-12) && largest >= 0.8 * peak);
+    CHECK_NEAR(norm(c.shear_force), p.friction_coefficient * c.normal_force, 1e-9);
+    // A bond holds tension up to c A, then breaks and the contact separates.
+    ContactForce d;
+    const double crack_opening = p.cohesion / p.normal_stiffness;  // tension c A reached
+    update_contact(d, p, kArea, -0.5 * crack_opening, kNone);
+    CHECK(d.bonded);
+    CHECK_NEAR(d.normal_force, -0.5 * p.cohesion * kArea, 1e-6);
+    update_contact(d, p, kArea, -crack_opening, kNone);
+    CHECK(!d.bonded && d.normal_force == 0.0 && d.gap > 0.0);
+}
+
 static void separation_and_recontact() {
     ContactForce c;
     update_contact(c, kParams, kArea, 1e-4, kNone);
@@ -102,6 +130,7 @@ int main() {
     elastic_normal_loading_and_unloading();
     elastic_shear_loading_and_unloading();
     slip_at_coulomb_limit_keeps_direction();
+    brittle_cohesion_breaks_at_first_slip();
     separation_and_recontact();
     new_contact_starts_at_zero_force();
     rotation_into_new_plane_keeps_magnitude();

@@ -6,11 +6,14 @@
 //   |F_s'| <= F_s* = mu F_n + c A  ->  F_s = F_s'            (stick)
 //   otherwise                      ->  F_s = F_s' F_s*/|F_s'|  (slip, direction kept)
 //
-// No tension: once the sides separate the contact carries no force and remembers the
+// No tension (but see InterfaceParameters::cohesion_breaks_on_slip: a bonded contact holds
+// tension up to c A until its bond breaks): once the sides separate the contact carries no force and remembers the
 // opening (gap) so that it carries force again only after the gap has closed.
 // The formulation is incremental: a contact created over overlapping particles starts
 // at zero force.
 #pragma once
+#include <algorithm>
+
 #include "pim/parameters.hpp"
 #include "pim/vec.hpp"
 
@@ -21,6 +24,7 @@ struct ContactForce {
     Vec3 shear_force;           // N, acting on the rock side, in the interface plane
     double gap = 0.0;           // m, opening beyond the zero-force position (separated)
     bool slipping = false;      // shear force at the Coulomb limit after the last update
+    bool bonded = true;         // cohesion intact (always, unless cohesion_breaks_on_slip)
 };
 
 // Shear and normal increments of one step and the surplus the Coulomb limit removed.
@@ -38,8 +42,15 @@ inline void rotate_into_plane(ContactForce& c, Vec3 unit_normal) {
     c.shear_force = after > 0.0 ? (before / after) * projected : Vec3{};
 }
 
-inline double shear_strength(const InterfaceParameters& p, double normal_force, double area) {
-    return p.friction_coefficient * normal_force + p.cohesion * area;
+inline double shear_strength(const InterfaceParameters& p, const ContactForce& c, double area) {
+    return p.friction_coefficient * std::max(c.normal_force, 0.0) +
+           (c.bonded ? p.cohesion * area : 0.0);
+}
+
+// Tension a contact can carry (N): a brittle-cohesion bond holds up to c A (its tensile
+// strength taken equal to the cohesion); otherwise none.
+inline double tensile_strength(const InterfaceParameters& p, const ContactForce& c, double area) {
+    return c.bonded && p.cohesion_breaks_on_slip ? p.cohesion * area : 0.0;
 }
 
 // Cap the shear force at the Coulomb limit, keeping its direction; returns the surplus.
@@ -67,17 +78,25 @@ inline LawResult update_contact(ContactForce& c, const InterfaceParameters& p, d
     }
     const double kn_area = p.normal_stiffness * area;
     const double trial_normal = c.normal_force + kn_area * effective_closure;
-    if (trial_normal < 0.0 || (c.gap > 0.0)) {
+    if (trial_normal < -tensile_strength(p, c, area) || (c.gap > 0.0)) {
         // Separated: no tension, no friction; remember how far it opened.
         if (trial_normal < 0.0) c.gap += -trial_normal / kn_area;
         c.normal_force = 0.0;
         c.shear_force = {};
         c.slipping = false;
+        if (p.cohesion_breaks_on_slip) c.bonded = false;
         return out;
     }
     c.normal_force = trial_normal;
     c.shear_force -= p.shear_stiffness * area * shear_increment;
-    out.shear_surplus = apply_coulomb_limit(c, shear_strength(p, c.normal_force, area));
+    const Vec3 trial_shear = c.shear_force;
+    apply_coulomb_limit(c, shear_strength(p, c, area));
+    if (c.slipping && c.bonded && p.cohesion_breaks_on_slip) {
+        c.bonded = false;  // the bond broke: friction alone from now on
+        apply_coulomb_limit(c, shear_strength(p, c, area));
+        c.slipping = true;
+    }
+    out.shear_surplus = trial_shear - c.shear_force;
     return out;
 }
 

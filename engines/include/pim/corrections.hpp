@@ -87,7 +87,7 @@ inline long nearest(const std::vector<SideContact>& side, long from, int dir, Ke
 // Add a shear force to contact j up to its Coulomb limit; returns what did not fit.
 inline Vec3 add_shear_up_to_limit(SideContact& c, Vec3 extra, const InterfaceParameters& p) {
     c.force->shear_force += in_plane(extra, c.normal);
-    return apply_coulomb_limit(*c.force, shear_strength(p, c.force->normal_force, c.area));
+    return apply_coulomb_limit(*c.force, shear_strength(p, *c.force, c.area));
 }
 
 // Hand a shear force to the sticking contacts nearest to slot `from` in direction dir,
@@ -97,7 +97,7 @@ inline Vec3 pass_shear_along(std::vector<SideContact>& side, long from, int dir,
     for (long j = from; j >= 0 && j < static_cast<long>(side.size()) && norm(amount) > 0.0;
          j += dir) {
         SideContact& c = side[j];
-        if (c.is_new || c.force->slipping || c.force->normal_force <= 0.0) continue;
+        if (c.is_new || c.force->slipping || shear_strength(p, *c.force, c.area) <= 0.0) continue;
         amount = add_shear_up_to_limit(c, amount, p);
     }
     return amount;
@@ -196,7 +196,7 @@ inline void share_with_new_contacts(std::vector<SideContact>& side, bool shear, 
             c.force->shear_force += share * donor_shear;
             // What the new contact cannot hold under its own limit stays with the donors.
             const Vec3 excess =
-                apply_coulomb_limit(*c.force, shear_strength(p, c.force->normal_force, c.area));
+                apply_coulomb_limit(*c.force, shear_strength(p, *c.force, c.area));
             const double kept = norm(excess) / norm(share * donor_shear);
             const double given = share * (1.0 - kept);
             scale_donors([&](ContactForce& f) { f.shear_force = (1.0 - given) * f.shear_force; });

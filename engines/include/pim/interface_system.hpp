@@ -72,7 +72,7 @@ class InterfaceSystem {
             throw std::invalid_argument("bolt radius must be finite and > 0 m, got " +
                                         std::to_string(radius));
         if (node_count < 2) throw std::invalid_argument("a bolt needs at least 2 balls");
-        bolts_.push_back({radius, total_nodes_, node_count});
+        bolts_.push_back({radius, total_nodes_, node_count, false});
         total_nodes_ += node_count;
         return static_cast<int>(bolts_.size()) - 1;
     }
@@ -179,7 +179,7 @@ class InterfaceSystem {
                 for (InterfaceContact* c : members) {
                     const bool slipped = c->force.slipping;
                     apply_coulomb_limit(c->force,
-                                        shear_strength(params_, c->force.normal_force, c->area));
+                                        shear_strength(params_, c->force, c->area));
                     c->force.slipping = c->force.slipping || slipped;
                 }
         }
@@ -193,6 +193,7 @@ class InterfaceSystem {
             c.established = true;
         }
         previous_nodes_ = nodes;
+        for (auto& bolt : bolts_) bolt.installed = true;
         return out;
     }
 
@@ -223,6 +224,7 @@ class InterfaceSystem {
     struct Bolt {
         double radius;
         std::size_t first, count;
+        bool installed = false;  // false until the bolt's first step has run
     };
 
     static std::uint64_t key(int bolt, long rock_id) {
@@ -268,6 +270,8 @@ class InterfaceSystem {
             fresh.bolt = bolt_index;
             fresh.rock_id = rock.id;
             fresh.side = side;
+            // Brittle cohesion bonds only what the bolt touches when it is installed.
+            fresh.force.bonded = !params_.cohesion_breaks_on_slip || !bolt.installed;
             it = contacts_.emplace(k, fresh).first;
         }
         InterfaceContact& c = it->second;

@@ -12,6 +12,12 @@ struct InterfaceParameters {
     double shear_stiffness = 0.0;       // k_s,sj: shear stiffness per area, N/m^3
     double friction_coefficient = 0.0;  // mu, -
     double cohesion = 0.0;              // c_sj: cohesion as a stress, Pa (N/m^2)
+    // Brittle cohesion, as PFC's bonded smooth joint: a contact's cohesion is a bond that
+    // carries shear up to c A + mu F_n and tension up to c A (tensile strength taken equal
+    // to the cohesion) and breaks when either is exceeded, leaving friction alone; only
+    // contacts present when the bolt is installed are bonded. false: cohesion is kept while slipping
+    // (perfectly plastic Mohr-Coulomb, the law as the paper writes it).
+    bool cohesion_breaks_on_slip = false;
 
     // Throws std::invalid_argument naming the parameter and its unit.
     void validate() const {
