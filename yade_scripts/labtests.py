@@ -25,7 +25,10 @@ Set-up (one function, ``run_test``, for every test; a test is a ``LoadingSpec``)
 Slab thickness ``t`` is the packing's mean diameter (``conventions``).
 
 Read-outs
-  * UCS / peak stress: the largest axial stress (tensile strength for a tension test).
+  * UCS / peak stress: the largest axial stress averaged over a centred window of
+    ``peak_window`` (2%) of the expected peak strain (``quasi_static_peak``: a failure
+    event's one-record ring of the platen force is not strength); tensile strength for a
+    tension test. The raw largest value is kept as ``raw_peak_stress_Pa``.
   * E50 (Pa): slope of stress vs axial strain over 40-60% of the peak, pre-peak (the
     tangent modulus at 50% of peak, ISRM). Poisson's ratio: lateral over axial strain
     increments over the same range.
@@ -65,6 +68,8 @@ class LoadingSpec:
     record_every_steps (-): steps between records.
     ramp_fraction (-): fraction of ``expected_peak_strain`` over which the rate ramps up.
     expected_peak_strain (-): rough peak strain; sets the ramp and the confinement hold.
+    peak_window (-): the strength is the peak of the stress averaged over a centred axial
+        strain window of ``peak_window * expected_peak_strain`` (``quasi_static_peak``).
     """
     kind: str = "compression"
     strain_per_step: float = 5e-8
@@ -76,6 +81,7 @@ class LoadingSpec:
     record_every_steps: int = 50
     ramp_fraction: float = 0.1
     expected_peak_strain: float = 2e-3
+    peak_window: float = 0.02
 
     def __post_init__(self):
         if self.kind not in ("compression", "tension"):
@@ -93,6 +99,10 @@ class LoadingSpec:
         require_at_least("record_every_steps", self.record_every_steps, 1, "(steps)")
         require_non_negative("ramp_fraction", self.ramp_fraction, "(-)")
         require_positive("expected_peak_strain", self.expected_peak_strain, "(-)")
+        pw = require_non_negative("peak_window", self.peak_window, "(-)")
+        if pw >= 0.5:
+            raise ValueError(f"peak_window must be < 0.5 (-, of the expected peak strain), "
+                             f"got {self.peak_window!r}")
 
     def replace(self, **changes) -> "LoadingSpec":
         return dataclasses.replace(self, **changes)
@@ -115,6 +125,9 @@ class TestResult:
     wall_s: float
     timestep_s: float
     cost: dict = field(default_factory=dict)
+    raw_peak_stress_Pa: float = float("nan")
+    """The largest recorded stress (Pa), transients included; peak_stress_Pa is the
+    window-averaged one (``quasi_static_peak``)."""
 
     @property
     def strain_rate_per_s(self) -> float:
@@ -124,7 +137,9 @@ class TestResult:
         return dict(kind=self.loading.kind, confining_stress_Pa=self.loading.confining_stress_Pa,
                     strain_per_step=self.loading.strain_per_step,
                     strain_rate_per_s=self.strain_rate_per_s,
-                    peak_stress_Pa=self.peak_stress_Pa, strain_at_peak=self.strain_at_peak,
+                    peak_stress_Pa=self.peak_stress_Pa,
+                    raw_peak_stress_Pa=self.raw_peak_stress_Pa,
+                    strain_at_peak=self.strain_at_peak,
                     youngs_modulus_Pa=self.youngs_modulus_Pa,
                     poissons_ratio=self.poissons_ratio, particles=self.particles,
                     contacts=self.contacts, steps=self.steps, wall_s=self.wall_s)
@@ -217,6 +232,8 @@ def run_test(packing, cpm, loading: LoadingSpec) -> TestResult:
     ramp_steps = max(1, int(loading.ramp_fraction * loading.expected_peak_strain
                             / loading.strain_per_step))
     eps_a, sig_a, eps_l = [0.0], [stress0 * sign], [0.0]
+    smooth = [stress0 * sign]          # trailing window means, for the stop criterion only
+    window = loading.peak_window * loading.expected_peak_strain
     start_iter = O.iter
 
     def record():
@@ -228,10 +245,15 @@ def run_test(packing, cpm, loading: LoadingSpec) -> TestResult:
         eps_a.append(e)
         sig_a.append(s)
         eps_l.append(sign * (lateral_width() - lat0) / lat0)
+        k = len(eps_a) - 1
+        while k > 0 and eps_a[k - 1] >= e - window:
+            k -= 1
+        smooth.append(float(np.mean(sig_a[k:])))
         # Softening is judged on the stress gained since loading began (a biaxial test
-        # starts from the axial stress its confinement induced), and only after the ramp.
-        rise = max(sig_a) - sig_a[0]
-        softened = rise > 0 and s - sig_a[0] < loading.stop_fraction * rise
+        # starts from the axial stress its confinement induced), and only after the ramp;
+        # on the window means, so that a one-record transient does not stop the test.
+        rise = max(smooth) - smooth[0]
+        softened = rise > 0 and smooth[-1] - smooth[0] < loading.stop_fraction * rise
         if (softened and steps > ramp_steps) or e > loading.max_strain:
             O.pause()
             return
@@ -248,13 +270,36 @@ def run_test(packing, cpm, loading: LoadingSpec) -> TestResult:
     _RECORD = None
     wall = time.time() - t0
     eps_a, sig_a, eps_l = map(np.asarray, (eps_a, sig_a, eps_l))
-    k_peak = int(np.argmax(sig_a))
+    k_peak, peak = quasi_static_peak(eps_a, sig_a, window)
     e50, nu = _modulus_and_poisson(eps_a[:k_peak + 1], sig_a[:k_peak + 1], eps_l[:k_peak + 1])
     total_steps = O.iter
-    result = TestResult(loading, eps_a, sig_a, eps_l, float(sig_a[k_peak]), float(eps_a[k_peak]),
-                        e50, nu, len(ids), contacts, int(total_steps), wall, float(O.dt))
+    result = TestResult(loading, eps_a, sig_a, eps_l, peak, float(eps_a[k_peak]),
+                        e50, nu, len(ids), contacts, int(total_steps), wall, float(O.dt),
+                        raw_peak_stress_Pa=float(sig_a.max()))
     O.reset()
     return result
+
+
+def quasi_static_peak(eps_a, sig_a, window_strain: float):
+    """(index, value Pa) of the peak of the stress averaged over a centred window of
+    axial strain ``window_strain`` (-); 0 gives the raw peak.
+
+    Why: when a shear band or a column of particles fails suddenly, the released strain
+    energy makes the platen reaction ring for a few records (a one-record jump of 20% was
+    measured in a confined rock test, absent at half the rate). That transient is inertia,
+    not strength. A window of a few per cent of the peak strain removes it and leaves the
+    peak of a smooth curve unchanged (by < 0.1% on the calibration's concrete tests)."""
+    require_non_negative("window_strain", window_strain, "(-)")
+    eps_a, sig_a = np.asarray(eps_a, float), np.asarray(sig_a, float)
+    if sig_a.size == 0:
+        raise ValueError("quasi_static_peak needs a non-empty curve (Pa)")
+    if window_strain == 0:
+        k = int(np.argmax(sig_a))
+        return k, float(sig_a[k])
+    half = 0.5 * window_strain
+    means = np.array([sig_a[np.abs(eps_a - e) <= half].mean() for e in eps_a])
+    k = int(np.argmax(means))
+    return k, float(means[k])
 
 
 def _modulus_and_poisson(eps_a, sig_a, eps_l):
