@@ -20,6 +20,10 @@ help:
 	@echo "make interface  PIM invariance study: 3 sizes x 3 seeds, corrections on/off (results/interface/)"
 	@echo "make bench      coupling cost on a 11,000-particle slab (results/bench/coupling.csv)"
 	@echo "make calibrate  rock and concrete calibration (results/calibration/)"
+	@echo "make back-analysis  fit bolt/interface values to the lab tests (data/fitted/)"
+	@echo "make pullout    pull-out test, base case and quasi-static checks (results/pullout/)"
+	@echo "make shear      direct shear test of a bolted joint (results/shear/)"
+	@echo "make lab-sensitivity  parameter sensitivity of both lab tests (yade-batch tables)"
 	@echo "make clean      remove the build"
 
 deps:

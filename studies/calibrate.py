@@ -17,7 +17,13 @@ Set-up
   Concrete moduli: ACI 318-19 sec. 19.2.2.1(b), normalweight concrete,
     E_c = 4700 sqrt(f'c) MPa with f'c the UCS: 28.97 GPa (38 MPa), 29.73 GPa (40 MPa).
   Specimens: ``labtests.lab_specimen``, 20 mean diameters wide, twice as high (the width
-    is justified by ``studies/specimen_size.py``), seed 1.
+    is justified by ``studies/specimen_size.py``). Packing seeds: the concretes' targets
+    (UCS, E, nu) are met by the mean over seeds 1-3 (``Case.seeds``): at this size the
+    UCS of one packing differs from another's by up to 18%, so a one-seed calibration
+    would calibrate that packing. tunnel_rock is calibrated on seed 1 (its evaluation
+    holds two biaxial tests; three seeds would triple a 2.5-minute evaluation); for every
+    material the spread over seeds 1-3 is measured with the calibrated parameters and
+    written to seed_spread.csv.
   Concrete Poisson's ratio: 0.2 (EN 1992-1-1:2004 3.1.3(4)), a target added here so that
     ks/kn is fitted, not chosen.
   Fixed parameters (model no more than needed): size ratio 1.66; relative ductility 30;
@@ -46,25 +52,32 @@ Back-analysis (automated; no hand tuning)
   (``results/calibration/.<name>_iterations_in_progress.csv``); with
   ``--max-iterations=N`` at or below the evaluations logged, it re-evaluates the best one
   and writes the report (how a search cut short by the time budget is finished).
-  One evaluation: a UCS test, plus (tunnel_rock) two biaxial tests for the Mohr-Coulomb
-  fit through the three peaks.
+  One evaluation: a UCS test per seed of ``Case.seeds``, plus (tunnel_rock) two biaxial
+  tests for the Mohr-Coulomb fit through the three peaks (first seed). The search starts
+  from the stored calibration if there is one (``start_params``), else from
+  ``Case.start``.
+Loading: the rate reaches the expected peak strain in ``steps_to_peak`` steps; biaxial
+  tests at the UCS test's rate with local damping ``CONFINED_DAMPING`` (0.7); every
+  strength is the peak of the stress averaged over 2% of the peak strain
+  (``labtests.quasi_static_peak``).
 Report (with the calibrated parameters): UCS, E50, nu, biaxial at two confining stresses
 and the Mohr-Coulomb fit, direct tension; loading-rate checks (UCS, tension and one
-biaxial repeated at half the rate); cost of every test (particles, contacts, steps, wall
-time).
+biaxial repeated at half the rate, first seed); the seed spread (seed_spread.csv); cost
+of every test (particles, contacts, steps, wall time).
 
 Known limits (see results/calibration/*.csv for the numbers)
-  * The calibration holds for one packing (seed 1): the UCS of other seeds of the same
-    size scatters by several per cent (specimen_size.csv).
+  * One packing of 828 particles is not the material: its UCS differs from another
+    seed's by several to 18 per cent (seed_spread.csv). The concretes are calibrated on
+    the mean of three seeds, tunnel_rock on seed 1 only.
   * The rock's strength envelope is curved over 0-384 kPa: the Mohr-Coulomb line that
     meets c and phi passes above the measured UCS (materials.csv, row ucs).
-  * Confined rock tests are slow to converge in rate (rate_checks.csv, biaxial row).
 
 Outputs (produced here; ``make calibrate``)
   data/materials/<name>.json           calibrated parameters, loaded by every study
   results/calibration/materials.csv    material, property, unit, target, achieved, rel_error
   results/calibration/tests.csv        every final test: peak, E, nu, rate, cost
   results/calibration/rate_checks.csv  peak at the rate and at half of it
+  results/calibration/seed_spread.csv  UCS, E, nu (and c, phi) per seed 1-3; mean, std
   results/calibration/iterations.csv   the search history
   results/calibration/<name>_stress_strain.png, <name>_mohr_coulomb.png
   results/calibration/provenance.json
@@ -113,6 +126,13 @@ RIDGE = 0.01
 """Weight of the prior Jacobian: about that of one extra evaluation 0.1 away in log knob."""
 MAX_LOG_STEP = 0.5
 WIDTH_PARTICLES = 20
+CONFINED_DAMPING = 0.7
+"""NewtonIntegrator local damping of the biaxial tests (PFC's default 0.7; the uniaxial and
+tension tests keep LoadingSpec's 0.4). A biaxial test goes on to 4 times the UCS peak
+strain, past slips that release strain energy; at 0.4 the confined concrete's peak moved
+by 2.3% when the rate was halved, at 0.7 by 0.6% (rate_checks.csv)."""
+SPREAD_SEEDS = (1, 2, 3)
+"""Packing seeds of the seed-spread report (seed_spread.csv)."""
 STEPS_TO_PEAK = 30000
 """Loading rate: the expected peak strain is reached in this many steps (15,000 left the
 rock's flat-topped UCS peak 3.9% rate-dependent)."""
@@ -150,7 +170,13 @@ class Case:
     search: tuple = ()
     steps_to_peak: int = STEPS_TO_PEAK
     width_particles: float = WIDTH_PARTICLES
-    seed: int = 1
+    seeds: tuple = (1,)
+    """Packing seeds the uniaxial targets (UCS, E, nu) are met on, as their mean; the
+    biaxial tests and the Mohr-Coulomb fit use the first seed only (their cost)."""
+
+    @property
+    def seed(self) -> int:
+        return self.seeds[0]
 
     def search_targets(self) -> dict:
         t = dict(self.targets)
@@ -168,10 +194,20 @@ class Case:
         return labtests.quasi_static_loading(self.expected_peak_strain(), self.steps_to_peak,
                                              **changes)
 
-    def packing(self):
+    def confined_loading(self, sigma3_Pa: float, ucs_peak_strain: float) -> labtests.LoadingSpec:
+        """Biaxial test at sigma3_Pa (Pa): the UCS test's rate, its peak strain as the
+        expected one, a window of BIAXIAL_STRAIN_WINDOW times it, CONFINED_DAMPING."""
+        return self.loading().replace(
+            confining_stress_Pa=sigma3_Pa, expected_peak_strain=ucs_peak_strain,
+            max_strain=BIAXIAL_STRAIN_WINDOW * ucs_peak_strain, damping=CONFINED_DAMPING)
+
+    def packing(self, seed: int | None = None):
         return generate_packing(labtests.lab_specimen(
             self.mean_diameter_m, self.size_ratio, width_particles=self.width_particles,
-            seed=self.seed))
+            seed=self.seed if seed is None else seed))
+
+    def packings(self):
+        return [self.packing(s) for s in self.seeds]
 
 
 # Starting points, from scoping runs (CPM is homogeneous: the same curve in units of its
@@ -190,7 +226,7 @@ CASES = {
         targets={"ucs": 38e6, "youngs_modulus": aci_318_modulus_Pa(38e6),
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 38e6, 0.25 * 38e6),
-        steps_to_peak=CONCRETE_STEPS_TO_PEAK),
+        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS),
     "concrete_shear": Case(
         "concrete_shear", "concrete of the direct-shear blocks (Spang 1988)",
         mean_diameter_m=0.004, size_ratio=1.66,
@@ -200,7 +236,7 @@ CASES = {
         targets={"ucs": 40e6, "youngs_modulus": aci_318_modulus_Pa(40e6),
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 40e6, 0.25 * 40e6),
-        steps_to_peak=CONCRETE_STEPS_TO_PEAK),
+        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS),
     "tunnel_rock": Case(
         "tunnel_rock", "sandstone of the tunnel (design report: E, nu, c, phi)",
         mean_diameter_m=1.9, size_ratio=1.66,
@@ -264,27 +300,32 @@ def start_params(case: Case):
         return case.start, "calibration starting point"
 
 
-def evaluate(case: Case, cpm: CpmParams, packing, *, mohr_coulomb: bool, extra_rate=1.0):
-    """Properties (PROPERTY_UNITS) of cpm, and the tests run for them."""
+UCS_PROPERTIES = {"ucs": "peak_stress_Pa", "youngs_modulus": "youngs_modulus_Pa",
+                  "poissons_ratio": "poissons_ratio"}
+
+
+def evaluate(case: Case, cpm: CpmParams, packings, *, mohr_coulomb: bool, ucs_tests=None):
+    """Properties (PROPERTY_UNITS) of cpm, the tests run for them (first: the first seed's
+    UCS test, then its biaxial tests), and the UCS tests of every seed. UCS, E and nu are
+    means over ``packings`` (one per seed of case.seeds); c and phi are fitted on the
+    first packing. ucs_tests: UCS tests already run on these packings (reused)."""
     loading = case.loading()
-    if extra_rate != 1.0:
-        loading = loading.replace(strain_per_step=loading.strain_per_step * extra_rate)
-    ucs = labtests.run_test(packing, cpm, loading)
-    props = {"ucs": ucs.peak_stress_Pa, "youngs_modulus": ucs.youngs_modulus_Pa,
-             "poissons_ratio": ucs.poissons_ratio}
+    ucs_tests = list(ucs_tests or [labtests.run_test(p, cpm, loading) for p in packings])
+    props = {k: float(np.mean([getattr(t, a) for t in ucs_tests]))
+             for k, a in UCS_PROPERTIES.items()}
+    ucs = ucs_tests[0]
+    packing = packings[0]
     tests = [ucs]
     if mohr_coulomb:
         s3 = [0.0]
         s1 = [ucs.peak_stress_Pa]
         for sigma3 in case.confining_Pa:
-            b = labtests.run_test(packing, cpm, loading.replace(
-                confining_stress_Pa=sigma3, expected_peak_strain=ucs.strain_at_peak,
-                max_strain=BIAXIAL_STRAIN_WINDOW * ucs.strain_at_peak))
+            b = labtests.run_test(packing, cpm, case.confined_loading(sigma3, ucs.strain_at_peak))
             tests.append(b)
             s3.append(sigma3)
             s1.append(b.peak_stress_Pa)
         props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(s3, s1)
-    return props, tests
+    return props, tests, ucs_tests
 
 
 def fit_affine_model(xs, ys, jac_prior, ridge=RIDGE):
@@ -307,9 +348,11 @@ def fit_affine_model(xs, ys, jac_prior, ridge=RIDGE):
 
 
 def calibrate(case: Case, log_rows: list, history=()):
-    """Successive affine-model search (module docstring); returns (cpm, props, tests,
-    packing). history: earlier evaluations (x, y) of the same case and start, resumed."""
-    packing = case.packing()
+    """Successive affine-model search (module docstring) from ``start_params`` (the stored
+    calibration if there is one); returns (cpm, props, tests, ucs_tests, packings).
+    history: earlier evaluations (x, y) of the same case and start, resumed."""
+    packings = case.packings()
+    base, _ = start_params(case)
     goal = case.search_targets()
     names = list(goal)
     target = np.log([goal[n] for n in names])
@@ -325,27 +368,28 @@ def calibrate(case: Case, log_rows: list, history=()):
         x = xs[int(np.argmin([np.abs(y - target).max() for y in ys]))]
         last = len(xs) + 1
     for it in range(len(xs) + 1, last + 1):
-        cpm = apply_knobs(case.start, dict(zip(names, x)))
-        props, tests = evaluate(case, cpm, packing, mohr_coulomb=case.calibrate_mohr_coulomb)
+        cpm = apply_knobs(base, dict(zip(names, x)))
+        props, tests, ucs_tests = evaluate(case, cpm, packings,
+                                           mohr_coulomb=case.calibrate_mohr_coulomb)
         err = {n: props[n] / goal[n] - 1 for n in names}
         worst = max(abs(e) for e in err.values())
         log_rows.append(dict(material=case.name, iteration=it,
                              **{f"log_m_{n}": float(v) for n, v in zip(names, x)},
                              **{f"{n}": v for n, v in props.items()},
                              **{f"rel_error_{n}": err[n] for n in names},
-                             wall_s=sum(t.wall_s for t in tests)))
+                             wall_s=sum(t.wall_s for t in tests + ucs_tests[1:])))
         write_csv(OUT_DIR / f".{case.name}_iterations_in_progress.csv", log_rows)
         print(case.name, "iteration", it, {n: f"{props[n]:.4g} ({err[n]:+.1%})" for n in names},
               flush=True)
         if best is None or worst < best[0]:
-            best = (worst, cpm, props, tests)
+            best = (worst, cpm, props, tests, ucs_tests)
         if worst < TOLERANCE:
             break
         xs.append(x.copy())
         ys.append(np.log([max(props[n], 1e-30) for n in names]))
         x = _next_point(xs, ys, jac0, target)
     (OUT_DIR / f".{case.name}_iterations_in_progress.csv").unlink(missing_ok=True)
-    return best[1], best[2], best[3], packing
+    return best[1], best[2], best[3], best[4], packings
 
 
 def _next_point(xs, ys, jac0, target):
@@ -368,11 +412,14 @@ def load_history(case: Case, path):
             for r in rows], rows
 
 
-def report_tests(case: Case, cpm: CpmParams, packing, props, tests):
-    """The full set of tests on the calibrated parameters, and the rate checks; props and
-    tests of the search's best evaluation are reused (the tests are deterministic)."""
+def report_tests(case: Case, cpm: CpmParams, packings, props, tests, ucs_tests):
+    """The full set of tests on the calibrated parameters, and the rate checks (on the
+    first seed); props and tests of the search's best evaluation are reused (the tests
+    are deterministic)."""
+    packing = packings[0]
     if not case.calibrate_mohr_coulomb:
-        props, tests = evaluate(case, cpm, packing, mohr_coulomb=True)
+        props, tests, ucs_tests = evaluate(case, cpm, packings, mohr_coulomb=True,
+                                           ucs_tests=ucs_tests)
     props, tests = dict(props), list(tests)
     ucs = tests[0]
     tension = labtests.run_test(packing, cpm, case.loading(kind="tension"))
@@ -382,6 +429,55 @@ def report_tests(case: Case, cpm: CpmParams, packing, props, tests):
               labtests.rate_check(packing, cpm, tension.loading, base=tension),
               labtests.rate_check(packing, cpm, tests[1].loading, base=tests[1])]
     return props, tests, checks
+
+
+SPREAD_PROPERTIES = ("ucs", "youngs_modulus", "poissons_ratio", "cohesion", "friction_angle")
+
+
+def seed_spread(case: Case, cpm: CpmParams, ucs_tests, tests):
+    """Every SPREAD_SEEDS packing tested with the calibrated cpm: UCS, E, nu (UCS test),
+    and, for a material whose targets include c and phi, the biaxial tests and their
+    Mohr-Coulomb fit. Tests already run (the search's seeds) are reused. Returns
+    (rows of seed_spread.csv, tests run here)."""
+    done = dict(zip(case.seeds, ucs_tests))
+    rows, new_tests, values = [], [], {p: [] for p in SPREAD_PROPERTIES}
+    for seed in SPREAD_SEEDS:
+        packing = case.packing(seed)
+        if seed == case.seed:
+            seed_tests = [t for t in tests if t.loading.kind == "compression"]
+        else:
+            u = done.get(seed) or labtests.run_test(packing, cpm, case.loading())
+            seed_tests = [u]
+            if seed not in done:
+                new_tests.append((seed, u))
+            if case.calibrate_mohr_coulomb:
+                for sigma3 in case.confining_Pa:
+                    b = labtests.run_test(packing, cpm,
+                                          case.confined_loading(sigma3, u.strain_at_peak))
+                    seed_tests.append(b)
+                    new_tests.append((seed, b))
+        u = seed_tests[0]
+        props = {k: getattr(u, a) for k, a in UCS_PROPERTIES.items()}
+        if case.calibrate_mohr_coulomb:
+            props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(
+                [t.loading.confining_stress_Pa for t in seed_tests],
+                [t.peak_stress_Pa for t in seed_tests])
+        for prop, v in props.items():
+            values[prop].append(v)
+            rows.append(dict(material=case.name, property=prop, unit=PROPERTY_UNITS[prop],
+                             seed=seed, value=v, particles=packing.count))
+    for prop, vs in values.items():
+        if not vs:
+            continue
+        mean, std = float(np.mean(vs)), float(np.std(vs, ddof=1))
+        unit = PROPERTY_UNITS[prop]
+        rows += [dict(material=case.name, property=prop, unit=unit, seed="mean", value=mean),
+                 dict(material=case.name, property=prop, unit=unit, seed="std", value=std),
+                 dict(material=case.name, property=prop, unit="-", seed="std_over_mean",
+                      value=std / abs(mean)),
+                 dict(material=case.name, property=prop, unit="-", seed="range_over_mean",
+                      value=(max(vs) - min(vs)) / abs(mean))]
+    return rows, new_tests
 
 
 def write_csv(path, rows):
@@ -465,7 +561,7 @@ RESUME = False
 def main(names):
     t_all = time.time()
     OUT_DIR.mkdir(parents=True, exist_ok=True)
-    prop_rows, test_rows, rate_rows, log_rows = [], [], [], []
+    prop_rows, test_rows, rate_rows, log_rows, spread_rows = [], [], [], [], []
     for name in names:
         case = CASES[name]
         t0 = time.time()
@@ -474,9 +570,15 @@ def main(names):
         if RESUME and resume.exists():
             history, old_rows = load_history(case, resume)
             log_rows.extend(old_rows)
-        cpm, props, tests, packing = calibrate(case, log_rows, history)
+        search_start = start_params(case)[1]
+        cpm, props, tests, ucs_tests, packings = calibrate(case, log_rows, history)
+        packing = packings[0]
         calib_wall = time.time() - t0
-        props, tests, checks = report_tests(case, cpm, packing, props, tests)
+        props, tests, checks = report_tests(case, cpm, packings, props, tests, ucs_tests)
+        t_spread = time.time()
+        rows, spread_tests = seed_spread(case, cpm, ucs_tests, tests)
+        spread_rows += rows
+        spread_wall = time.time() - t_spread
         achieved = {k: v for k, v in props.items() if k in PROPERTY_UNITS and math.isfinite(v)}
         material = CalibratedMaterial(
             name=case.name, cpm=cpm, mean_diameter_m=case.mean_diameter_m,
@@ -484,6 +586,9 @@ def main(names):
             provenance=make_provenance(
                 {"description": case.description, "specimen": vars(packing.spec),
                  "particles": packing.count, "tolerance": TOLERANCE,
+                 "uniaxial_targets_met_on_mean_of_seeds": list(case.seeds),
+                 "search_started_from": search_start,
+                 "confined_damping": CONFINED_DAMPING,
                  "youngs_modulus_source": ("ACI 318-19 19.2.2.1(b): 4700 sqrt(f'c) MPa"
                                            if "ucs" in case.targets else "design report"),
                  "ucs_test_for_regression": dict(
@@ -500,8 +605,10 @@ def main(names):
             prop_rows.append(dict(material=name, property=prop, unit=PROPERTY_UNITS[prop],
                                   target=target, achieved=value,
                                   rel_error=value / target - 1 if math.isfinite(target) else ""))
-        for t in tests:
-            test_rows.append(dict(material=name, test=t.loading.kind, **t.summary(),
+        seeded = ([(case.seed, t) for t in tests] + list(zip(case.seeds[1:], ucs_tests[1:]))
+                  + spread_tests)
+        for seed, t in seeded:
+            test_rows.append(dict(material=name, test=t.loading.kind, seed=seed, **t.summary(),
                                   specimen_width_m=packing.spec.width_m,
                                   specimen_height_m=packing.spec.height_m))
         for c in checks:
@@ -510,17 +617,23 @@ def main(names):
                                   below_2_percent=c["rel_change"] < 0.02))
         test_rows.append(dict(material=name, test="calibration_search_total", wall_s=calib_wall,
                               steps="", particles=packing.count))
+        test_rows.append(dict(material=name, test="seed_spread_total", wall_s=spread_wall,
+                              steps="", particles=packing.count))
         plot(case, tests, props)
         print(name, "done", {k: f"{v:.4g}" for k, v in props.items()}, flush=True)
     write_csv(OUT_DIR / "materials.csv", _merge_rows(OUT_DIR / "materials.csv", prop_rows, names))
     write_csv(OUT_DIR / "tests.csv", _merge_rows(OUT_DIR / "tests.csv", test_rows, names))
     write_csv(OUT_DIR / "rate_checks.csv",
               _merge_rows(OUT_DIR / "rate_checks.csv", rate_rows, names))
+    write_csv(OUT_DIR / "seed_spread.csv",
+              _merge_rows(OUT_DIR / "seed_spread.csv", spread_rows, names))
     write_csv(OUT_DIR / "iterations.csv",
               _merge_rows(OUT_DIR / "iterations.csv", log_rows, names))
     provenance(OUT_DIR / "provenance.json",
                {"materials": names, "tolerance": TOLERANCE, "max_iterations": MAX_ITERATIONS,
-                "steps_to_peak": STEPS_TO_PEAK, "width_particles": WIDTH_PARTICLES},
+                "steps_to_peak": STEPS_TO_PEAK, "width_particles": WIDTH_PARTICLES,
+                "confined_damping": CONFINED_DAMPING, "spread_seeds": list(SPREAD_SEEDS),
+                "peak_window": labtests.LoadingSpec().peak_window},
                wall_s=time.time() - t_all)
 
 

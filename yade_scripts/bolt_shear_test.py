@@ -119,6 +119,7 @@ class DirectShearResult:
     slab_thickness_m: float
     cracks: dict
     broken_bonds_y_m: list  # height of each broken bolt bond (m)
+    bolt_bonds: list        # every bond of the bolt: {'y_m', 'intact'}, bottom to top
     shear_plane_y_m: float
     failure_mode: str
     balance_error: float
@@ -237,12 +238,14 @@ def run_direct_shear(test: DirectShearTest) -> DirectShearResult:
     k = int(np.argmax(curve["shear_N"]))
     peak = float(curve["shear_N"][k])
     y0 = parts["bolt_y0"]
-    broken_y = [0.5 * (y0[a] + y0[b]) for a, b, intact in bolt_bond_states(parts["bolt"])
-                if not intact]
+    bonds = [{"y_m": 0.5 * (y0[a] + y0[b]), "intact": intact}
+             for a, b, intact in bolt_bond_states(parts["bolt"])]
+    broken_y = [b["y_m"] for b in bonds if not b["intact"]]
     cracks = parts["cracks"].cracks()
     return DirectShearResult(
         curve=curve, peak_N=peak, displacement_at_peak_m=float(curve["displacement_m"][k]),
         slab_thickness_m=parts["slab_thickness_m"], cracks=cracks, broken_bonds_y_m=broken_y,
+        bolt_bonds=bonds,
         shear_plane_y_m=parts["shear_plane_y_m"],
         failure_mode=failure_mode(test, parts, cracks, broken_y),
         balance_error=_balance_error(curve, peak), particles=len(parts["rock"]),

@@ -214,7 +214,48 @@ static void plain_areas_without_equalization() {
     CHECK_NEAR(s.system.contacts().begin()->second.area, 3.14159265358979 * 0.15 * 0.15, 1e-12);
 }
 
+// Brittle cohesion in the driver: a face of touching particles, no normal load, sheared in
+// small steps. The face holds c L t (every contact bonded at installation), then its bonds
+// break and, with no normal force, it carries nothing; a particle that arrives after the
+// installation is not bonded.
+static void brittle_cohesion_holds_c_L_t_then_breaks() {
+    InterfaceParameters p{2.0e8, 9.0e7, 0.6, 1.0e5, true};
+    InterfaceSystem system(p, Corrections{}, 1.0);
+    std::vector<RockParticle> rocks;
+    const double radius = 0.5, bolt_radius = 0.15;
+    for (int k = 0; k < 5; ++k)
+        rocks.push_back({k, {1.0 + 1.0 * k, bolt_radius + radius - 0.01 * (k + 1), 0.0}, radius,
+                         0.0});
+    rocks.push_back({9, {3.0, -(bolt_radius + radius + 0.3), 0.0}, radius, 0.0});  // not yet
+    system.add_bolt(bolt_radius, 2);
+    std::vector<Vec3> nodes{{0.15, 0.0, 0.0}, {5.85, 0.0, 0.0}};
+    std::vector<std::pair<int, std::size_t>> pairs;
+    for (std::size_t k = 0; k < rocks.size(); ++k) pairs.push_back({0, k});
+    system.step(nodes, rocks, pairs);  // install
+    rocks.back().position.y += 0.35;   // the late particle touches the other face
+    double area = 0.0, largest = 0.0, last = 0.0;
+    for (int i = 0; i < 400; ++i) {
+        for (std::size_t k = 0; k + 1 < rocks.size(); ++k) rocks[k].position.x += 2e-5;
+        StepForces f = system.step(nodes, rocks, pairs);
+        double total = 0.0;
+        for (std::size_t k = 0; k + 1 < rocks.size(); ++k) total -= f.rock_force[k].x;
+        largest = std::max(largest, total);
+        last = total;
+        if (i == 0) {
+            area = 0.0;
+            for (auto& kv : system.contacts())
+                if (kv.second.rock_id != 9) area += kv.second.area;
+        }
+    }
+    for (auto& kv : system.contacts())
+        if (kv.second.rock_id == 9) CHECK(!kv.second.force.bonded);
+    CHECK(area > 0.0);
+    CHECK_NEAR(largest, p.cohesion * area, 0.02 * p.cohesion * area);
+    CHECK(std::abs(last) < 1e-9 * p.cohesion * area);
+}
+
 int main() {
+    brittle_cohesion_holds_c_L_t_then_breaks();
     recapture_keeps_the_face_elastic_until_its_total_strength();
     plain_areas_without_equalization();
     rolling_particle_loads_the_spring_only_without_adjustment();
