@@ -12,6 +12,7 @@ them so the fitted case keeps a margin.
 Outputs
   data/fitted/<test>.json               fitted values (loaded by every lab study)
   results/<test>/back_analysis.csv      every run of the search
+  results/<test>/back_analysis_runs/    each run's curve and summary
   results/lab/fitted_parameters.csv     fitted values beside Table 1
 
 Run: yade-double -n -j1 -x studies/back_analysis.py [pullout] [shear]
@@ -47,13 +48,16 @@ def fit(test: str) -> dict:
     targets = (Target("peak_kN", peak_kN, AIM * ACCEPT["peak_kN"]),
                Target("disp_at_peak_mm", disp_mm, AIM * ACCEPT["disp_at_peak_mm"]))
 
+    log = []
+
     def run(params):
         case = lab_study.base_case(test, fitted=params)
         result = lab_study.run(case)
         print(f"[{test}] {params} -> {result.summary()}", flush=True)
+        lab_study.save_run(REPO / "results" / test / "back_analysis_runs", f"run{len(log)}",
+                           case, result)
         return lab_study.measured(result)
 
-    log = []
     params, outputs, converged = broyden_fit(run, lab_study.starting_values(test), targets,
                                              JACOBIAN_GUESS[test], max_runs=6, log=log)
     errors = {"peak_kN": outputs[0] / peak_kN - 1, "disp_at_peak_mm": outputs[1] / disp_mm - 1}

@@ -151,9 +151,10 @@ def lay_bolt_balls(start_m, end_m, diameter_m: float, body: BoltBodyParameters,
                    slab_thickness_m: float) -> Bolt:
     """Create the bonded ball chain of one bolt from start to end (m), in the x-y plane.
 
-    The balls have the bolt's diameter; their count is the axis length over the diameter
-    (at least 2), their centres evenly spaced from start + R to end - R, so neighbours touch
-    or overlap slightly. Bonds are created at once, at zero force.
+    The balls have the bolt's diameter; their count is the axis length over the diameter,
+    rounded down (at least 2), their centres evenly spaced from start + R to end - R, so
+    neighbours touch or leave a gap below one diameter / (count - 1). Bonds are created at
+    once, at zero force.
     """
     from yade import O, utils
 
@@ -175,7 +176,9 @@ def lay_bolt_balls(start_m, end_m, diameter_m: float, body: BoltBodyParameters,
     if not inside.any():
         raise ValueError(f"bolt from start_m {start} to end_m {end} (m) lies outside the rock "
                          f"[{xmin:.4g}, {xmax:.4g}] x [{ymin:.4g}, {ymax:.4g}] m")
-    count = max(2, int(round(length / diameter)))
+    # Neighbours touch or leave a small gap, never overlap: a broken fragile bond leaves a
+    # plain frictional contact that would push overlapping balls apart violently.
+    count = max(2, int(math.floor(length / diameter + 1e-9)))
     t = np.array([end[0] - start[0], end[1] - start[1]]) / length
     first = np.array(start) + radius * t
     last = np.array(end) - radius * t
@@ -230,7 +233,10 @@ def bolt_bond_states(bolt: Bolt):
     from yade import O
     out = []
     for a, b in zip(bolt.ball_ids[:-1], bolt.ball_ids[1:]):
-        i = O.interactions[a, b]
+        try:
+            i = O.interactions[a, b]
+        except IndexError:  # a broken fragile bond's interaction is removed
+            i = None
         intact = bool(i is not None and i.isReal and not i.phys.cohesionBroken)
         out.append((a, b, intact))
     return out

@@ -66,6 +66,8 @@ class DirectShearTest:
         fallen below stop_fraction (-) of its peak after it, beyond min_displacement_m (m).
     ramp_steps (-): steps over which the box reaches its speed (the upper block's inertia
         must not load the bolt).
+    steps_after_bolt_break (-): the test ends this many steps after a bolt bond breaks
+        (the broken bolt's pieces are not separate bolts for the PIM).
     """
     material: str = "concrete_shear"
     block_length_m: float = 0.100
@@ -83,6 +85,7 @@ class DirectShearTest:
     shear_velocity_m_per_s: float = 0.5
     ramp_steps: int = 20000
     min_displacement_m: float = 0.002
+    steps_after_bolt_break: int = 4000
     max_displacement_m: float = 0.030
     stop_fraction: float = 0.5
     damping: float = 0.2
@@ -224,6 +227,14 @@ def run_direct_shear(test: DirectShearTest) -> DirectShearResult:
         if load > state["peak"]:
             state["peak"], state["peak_disp"] = load, disp
         if disp >= test.max_displacement_m:
+            return True
+        # The PIM treats a bolt as one chain: a broken bolt's pieces are not modelled
+        # apart, so the test ends shortly after the first bolt bond breaks.
+        if state.get("broken_at") is None and not all(
+                ok for *_, ok in bolt_bond_states(parts["bolt"])):
+            state["broken_at"] = O.iter
+        if state.get("broken_at") is not None and \
+                O.iter - state["broken_at"] >= test.steps_after_bolt_break:
             return True
         return (state["peak"] > 0 and load < test.stop_fraction * state["peak"]
                 and disp > max(1.1 * state["peak_disp"], test.min_displacement_m))
