@@ -23,9 +23,9 @@ shear: data/fitted/shear.json | engines
 # Both tables in parallel jobs (yade-batch, one thread each), then figures and CSV.
 lab-sensitivity: data/fitted/pullout.json data/fitted/shear.json | engines
 	@mkdir -p results/lab
-	yade-batch -j2 --job-threads=1 --log 'results/lab/batch.$$.@.log' \
+	yade-batch -j2 --job-threads=1 --log 'results/lab/batch.@.log' \
 	    studies/pullout_sensitivity.table studies/lab_sensitivity.py
-	yade-batch -j2 --job-threads=1 --log 'results/lab/batch.$$.@.log' \
+	yade-batch -j2 --job-threads=1 --log 'results/lab/batch.@.log' \
 	    studies/shear_sensitivity.table studies/lab_sensitivity.py
 	$(YADE) -n -j1 -x studies/lab_sensitivity.py collect
 

@@ -120,8 +120,9 @@ BIAXIAL_STRAIN_WINDOW = 4.0
 confined rock with a high contact friction hardens slowly and its stress rises and drops
 (stick-slip) at large strain, where a peak would measure the end of the test."""
 CONCRETE_STEPS_TO_PEAK = 15000
-"""The concrete's sharper peak is rate-independent to 1.6% (UCS) at this budget; one
-biaxial check gave 2.3% (rate_checks.csv)."""
+"""The concrete's uniaxial and tension tests: rate-independent to 0.8-1.2% at this budget
+(rate_checks.csv); its biaxial tests run at STEPS_TO_PEAK (``Case.confined_steps_to_peak``):
+at 15,000 with damping 0.7 their peaks moved by 3.6% and 4.1% when the rate was halved."""
 RIDGE = 0.01
 """Weight of the prior Jacobian: about that of one extra evaluation 0.1 away in log knob."""
 MAX_LOG_STEP = 0.5
@@ -129,8 +130,9 @@ WIDTH_PARTICLES = 20
 CONFINED_DAMPING = 0.7
 """NewtonIntegrator local damping of the biaxial tests (PFC's default 0.7; the uniaxial and
 tension tests keep LoadingSpec's 0.4). A biaxial test goes on to 4 times the UCS peak
-strain, past slips that release strain energy; at 0.4 the confined concrete's peak moved
-by 2.3% when the rate was halved, at 0.7 by 0.6% (rate_checks.csv)."""
+strain, past slips that release strain energy. Measured on the earlier calibrated
+parameters, seed 1, halving the rate: concrete_shear at 4 MPa moved 2.3% at 0.4, 0.6% at
+0.7; tunnel_rock at 192 kPa 5.7% at 0.4 (raw peak; 0.15% window-averaged), 0.12% at 0.7."""
 SPREAD_SEEDS = (1, 2, 3)
 """Packing seeds of the seed-spread report (seed_spread.csv)."""
 STEPS_TO_PEAK = 30000
@@ -170,6 +172,8 @@ class Case:
     search: tuple = ()
     steps_to_peak: int = STEPS_TO_PEAK
     width_particles: float = WIDTH_PARTICLES
+    confined_steps_to_peak: int = STEPS_TO_PEAK
+    """Rate of the biaxial tests: the UCS peak strain in this many steps."""
     seeds: tuple = (1,)
     """Packing seeds the uniaxial targets (UCS, E, nu) are met on, as their mean; the
     biaxial tests and the Mohr-Coulomb fit use the first seed only (their cost)."""
@@ -195,9 +199,11 @@ class Case:
                                              **changes)
 
     def confined_loading(self, sigma3_Pa: float, ucs_peak_strain: float) -> labtests.LoadingSpec:
-        """Biaxial test at sigma3_Pa (Pa): the UCS test's rate, its peak strain as the
-        expected one, a window of BIAXIAL_STRAIN_WINDOW times it, CONFINED_DAMPING."""
-        return self.loading().replace(
+        """Biaxial test at sigma3_Pa (Pa): the rate of confined_steps_to_peak, the UCS
+        test's peak strain as the expected one, a window of BIAXIAL_STRAIN_WINDOW times
+        it, CONFINED_DAMPING."""
+        return labtests.quasi_static_loading(
+            self.expected_peak_strain(), self.confined_steps_to_peak).replace(
             confining_stress_Pa=sigma3_Pa, expected_peak_strain=ucs_peak_strain,
             max_strain=BIAXIAL_STRAIN_WINDOW * ucs_peak_strain, damping=CONFINED_DAMPING)
 

@@ -119,8 +119,9 @@ def plot(runs, table):
 def main(argv):
     from yade import utils
     if utils.runningInBatch():
-        p = utils.readParamsFromTable(corrections="on", mean_diameter_m=0.375, seed=1,
-                                      noTableOk=False)
+        utils.readParamsFromTable(corrections="on", mean_diameter_m=0.375, seed=1,
+                                  noTableOk=False)
+        from yade.params import table as p  # where readParamsFromTable puts the row
         run_case(p.corrections, float(p.mean_diameter_m), int(p.seed))
         return
     if "--collect" not in argv:

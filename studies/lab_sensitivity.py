@@ -8,8 +8,8 @@ time is changed, the rest held:
   * direct shear (figure 9): bolt bond normal and shear strength, bolt bond normal
     stiffness, interface friction and interface normal stiffness.
 The cases are the rows of studies/pullout_sensitivity.table and
-studies/shear_sensitivity.table (columns test, parameter, value; a value "x<f>" means f
-times the base case's value). The base value itself is the base run of studies/pullout.py
+studies/shear_sensitivity.table (columns test, parameter, value, as Python literals since
+yade-batch evaluates them; a value 'x<f>' means f times the base case's value). The base value itself is the base run of studies/pullout.py
 or studies/shear.py, shown on every panel.
 
 Run one table in parallel (2 jobs):  yade-batch -j2 studies/pullout_sensitivity.table \
@@ -19,6 +19,7 @@ then collect:                         yade-double -n -j1 -x studies/lab_sensitiv
 Outputs: results/<test>/sensitivity/<parameter>=<value>.{json,csv} (runs),
 results/<test>/sensitivity.csv and sensitivity.png; the runs' rows join summary.csv.
 """
+import ast
 import os
 import sys
 import time
@@ -35,7 +36,8 @@ def table_rows(test: str) -> list:
     lines = [ln.split() for ln in path.read_text().splitlines()
              if ln.strip() and not ln.startswith("#")]
     header, body = lines[0], lines[1:]
-    return [dict(zip(header, row)) for row in body]
+    # yade-batch evaluates each cell as Python: strings are quoted there.
+    return [{k: str(ast.literal_eval(v)) for k, v in zip(header, row)} for row in body]
 
 
 def resolve(case, parameter: str, value: str) -> float:
@@ -68,8 +70,9 @@ def collect():
 def main(argv):
     from yade import utils
     if utils.runningInBatch():
-        p = utils.readParamsFromTable(test="pullout", parameter="interface_cohesion_Pa",
-                                      value="x1", noTableOk=False)
+        utils.readParamsFromTable(test="pullout", parameter="interface_cohesion_Pa",
+                                  value="x1", noTableOk=False)
+        from yade.params import table as p  # where readParamsFromTable puts the row
         run_row(p.test, p.parameter, str(p.value))
         return
     if argv and argv[0] == "run":

@@ -16,12 +16,12 @@ Outputs (results/pullout/)
                             wall_s (loads per metre of thickness, as the paper's curves)
   runs/base.csv, .json      force-displacement curve, summary and provenance
   curve.png                 load-displacement against the lab peak
-  cracks.png                crack map (tensile / shear)
+  cracks.csv, cracks.png    crack map (tensile / shear)
   slip.csv, slip.png        interface slip along the bolt, both faces; rock displacement
                             against distance from the bolt (slip concentrates on the bolt)
   quasi_static_checks.csv
 
-Run: yade-double -n -j1 -x studies/pullout.py [--no-checks]
+Run: yade-double -n -j1 -x studies/pullout.py [--no-checks | --figures]
 """
 import os
 import sys
@@ -41,12 +41,16 @@ OUT = lab_report.results_dir(TEST)
 
 def main(argv):
     case = lab_study.base_case(TEST)
+    if "--figures" in argv:  # redraw from the stored tables
+        figures(case)
+        return
     base = lab_study.run(case)
     print("base:", base.summary(), flush=True)
     lab_study.save_run(OUT / "runs", "base", case, base,
                        {"parameters_by_name": lab_report.base_parameter_values(case)})
     rows = [lab_study.summary_row("base", base)]
-    figures(case, base)
+    write_tables(case, base)
+    figures(case)
     if "--no-checks" not in argv:
         checks = {}
         for name, changed in (
@@ -62,35 +66,17 @@ def main(argv):
     lab_report.write_summary(TEST, rows)
 
 
-def figures(case, result):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    disp, load = lab_study.load_curve(result)
-    fig, ax = plt.subplots(figsize=(5.5, 4))
-    lab_report.plot_curves(ax, [("DEM (PIM)", disp, load)], target=lab_study.lab_targets(TEST),
-                           title=f"pull-out: {result.particles} particles, "
-                                 f"{result.failure_mode} failure")
-    fig.tight_layout()
-    lab_report.save_figure(fig, OUT / "curve.png")
-    plt.close(fig)
-
-    x = 0.5 * case.width_m
-    fig, ax = plt.subplots(figsize=(7, 4.6))
-    plot_crack_map(ax, result.cracks, bolts=[((x, case.height_m - case.embedment_m),
-                                              (x, case.height_m + case.head_length_m))],
-                   title=f"pull-out cracks at the end ({result.displacement_at_peak_m*1e3:.2f} "
-                         f"mm at peak)")
-    ax.set(xlim=(0, case.width_m * 1e3), ylim=(0, (case.height_m + case.head_length_m) * 1e3))
-    fig.tight_layout()
-    lab_report.save_figure(fig, OUT / "cracks.png")
-    plt.close(fig)
-
+def write_tables(case, result):
+    """The base run's crack, slip and rock-displacement tables (the figures' data)."""
+    cr = result.cracks
+    write_csv_atomic(OUT / "cracks.csv", pd.DataFrame({"x_mm": cr["x_m"] * 1e3,
+                                                       "y_mm": cr["y_m"] * 1e3,
+                                                       "kind": cr["kind"]}))
     c = result.contacts
-    depth = case.embedment_m - c["arc_length_m"]
     shear = np.hypot(*c["shear_force_N"].T) / np.maximum(c["area_m2"], 1e-30)
-    slip = pd.DataFrame({"depth_mm": depth * 1e3, "side": c["side"],
-                         "slip_mm": c["slip_m"] * 1e3, "bonded": c["bonded"].astype(bool),
+    slip = pd.DataFrame({"depth_mm": (case.embedment_m - c["arc_length_m"]) * 1e3,
+                         "side": c["side"], "slip_mm": c["slip_m"] * 1e3,
+                         "bonded": c["bonded"].astype(bool),
                          "slipping": c["slipping"].astype(bool),
                          "shear_stress_MPa": shear / 1e6}).sort_values(["side", "depth_mm"])
     write_csv_atomic(OUT / "slip.csv", slip)
@@ -99,19 +85,52 @@ def figures(case, result):
                      pd.DataFrame({"distance_from_axis_mm": prof["distance_m"] * 1e3,
                                    "rock_uy_mm": prof["rock_uy_m"] * 1e3,
                                    "bolt_uy_mm": prof["bolt_uy_m"] * 1e3}))
+
+
+def figures(case):
+    """curve.png, cracks.png, slip.png from the stored tables."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    summary, (disp, load) = lab_study.read_run(OUT / "runs", "base")
+    s = summary["summary"]
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    lab_report.plot_curves(ax, [("DEM (PIM)", disp, load)], target=lab_study.lab_targets(TEST),
+                           title=f"pull-out: {s['particles']} particles, "
+                                 f"{s['failure_mode']} failure")
+    fig.tight_layout()
+    lab_report.save_figure(fig, OUT / "curve.png")
+    plt.close(fig)
+
+    x = 0.5 * case.width_m
+    cr = pd.read_csv(OUT / "cracks.csv")
+    fig, ax = plt.subplots(figsize=(7, 4.6))
+    plot_crack_map(ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
+                        "kind": cr.kind.to_numpy(dtype=object)},
+                   bolts=[((x, case.height_m - case.embedment_m),
+                           (x, case.height_m + case.head_length_m))],
+                   title=f"pull-out cracks at the end of the run ({len(cr)} cracked bonds)")
+    ax.set(xlim=(0, case.width_m * 1e3), ylim=(0, (case.height_m + case.head_length_m) * 1e3))
+    fig.tight_layout()
+    lab_report.save_figure(fig, OUT / "cracks.png")
+    plt.close(fig)
+
+    slip = pd.read_csv(OUT / "slip.csv")
+    prof = pd.read_csv(OUT / "rock_displacement_profile.csv")
     fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.8))
     for side, marker in ((1, "o"), (-1, "x")):
-        s = slip[slip.side == side]
-        a.plot(s.slip_mm, s.depth_mm, marker, ms=4, label=f"face {'+x' if side > 0 else '-x'}")
+        sub = slip[slip.side == side]
+        a.plot(sub.slip_mm, sub.depth_mm, marker, ms=4,
+               label=f"face {'+x' if side > 0 else '-x'}")
     a.invert_yaxis()
     a.set(xlabel="slip of bolt over rock (mm)", ylabel="depth below top face (mm)",
-          title="interface slip along the bolt (end)")
+          title="interface slip along the bolt (end of run)")
     a.legend(fontsize=7)
-    b.plot(prof["distance_m"] * 1e3, prof["rock_uy_m"] * 1e3, "o-", label="rock, mid-embedment")
-    b.axhline(prof["bolt_uy_m"] * 1e3, color="k", ls="--", label="bolt")
-    b.set(xlabel="distance from the bolt axis (mm)", ylabel="vertical displacement (mm)",
-          yscale="symlog", title="slip concentrates on the interface")
-    b.legend(fontsize=7)
+    ratio = np.abs(prof.rock_uy_mm) / prof.bolt_uy_mm
+    b.semilogy(prof.distance_from_axis_mm, ratio, "o-")
+    b.set(xlabel="distance from the bolt axis (mm)",
+          ylabel="|rock displacement| / bolt displacement",
+          title="rock at mid-embedment: slip is on the interface")
     fig.tight_layout()
     lab_report.save_figure(fig, OUT / "slip.png")
     plt.close(fig)
