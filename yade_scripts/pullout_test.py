@@ -135,6 +135,7 @@ class PullOutResult:
     failed_interface_fraction: float
     off_interface_cracks: int
     balance_error: float  # mean |pull - reaction| / peak on the rising branch (-)
+    head_balance_error: float  # |mean head force - mean reaction| / peak, same window (-)
     rock_displacement_profile: dict
     particles: int
     steps: int
@@ -153,7 +154,8 @@ class PullOutResult:
                 "off_interface_cracks": self.off_interface_cracks,
                 "cracks": int(len(self.cracks["kind"])),
                 "bolt_bonds_broken": self.bolt_bonds_broken,
-                "balance_error": self.balance_error, "particles": self.particles,
+                "balance_error": self.balance_error,
+                "head_balance_error": self.head_balance_error, "particles": self.particles,
                 "steps": self.steps, "dt_s": self.dt_s, "wall_s": self.wall_s,
                 "slab_thickness_m": self.slab_thickness_m}
 
@@ -194,6 +196,12 @@ def build(test: PullOutTest):
         O.bodies[i].state.blockedDOFs = "xyzXYZ"
     for i in plate:  # held vertically, free to move sideways
         O.bodies[i].state.blockedDOFs = "yzXY"
+    # YADE's local damping opposes each body's velocity with a share of its unbalanced
+    # force: on a bolt moving steadily while it rings axially that is a one-sided drag,
+    # which the pulled end would carry on top of the rock's resistance. The bolt is
+    # undamped; the concrete keeps the damping.
+    for i in bolt.ball_ids:
+        O.bodies[i].state.isDamped = False
     head = bolt.ball_ids[-1]
     O.bodies[head].state.blockedDOFs = "xyzXYZ"
     bolt_y0 = np.array([O.bodies[i].state.pos[1] for i in bolt.ball_ids])
@@ -272,6 +280,7 @@ def run_pullout(test: PullOutTest) -> PullOutResult:
         slab_thickness_m=parts["slab_thickness_m"], cracks=cracks, contacts=contacts,
         bolt_bonds_broken=broken, failure_mode=mode, failed_interface_fraction=failed_fraction,
         off_interface_cracks=off, balance_error=_balance_error(curve, peak),
+        head_balance_error=_head_balance_error(curve, peak),
         rock_displacement_profile=_rock_displacement_profile(parts, test),
         particles=len(parts["rock"]), steps=O.iter, dt_s=O.dt, wall_s=time.time() - started)
 
@@ -285,6 +294,19 @@ def _balance_error(curve, peak) -> float:
     if len(sel) == 0 or peak <= 0:
         return math.nan
     return float(np.mean(np.abs(curve["pull_N"][sel] - curve["reaction_N"][sel])) / peak)
+
+
+def _head_balance_error(curve, peak) -> float:
+    """|mean force at the pulled ball - mean support reaction| over the peak, both averaged
+    over the window of _balance_error (the head force rings with the bolt's axial
+    vibration; its mean is the quasi-static load at the pulled end)."""
+    k = int(np.argmax(curve["pull_N"]))
+    rising = np.arange(k + 1)
+    sel = rising[curve["pull_N"][rising] >= 0.3 * peak]
+    if len(sel) == 0 or peak <= 0:
+        return math.nan
+    return float(abs(np.mean(curve["head_force_N"][sel]) - np.mean(curve["reaction_N"][sel]))
+                 / peak)
 
 
 def _contacts_with_slip(parts) -> dict:

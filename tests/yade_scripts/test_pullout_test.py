@@ -41,6 +41,8 @@ def test_peak_exists_and_the_load_falls_after_it(result):
 def test_pull_balances_the_supports_once_quasi_static(result):
     # Interface resistance at the bolt against the reactions of base and bearing plate.
     assert result.balance_error < 0.01
+    # The force at the pulled end, averaged over its axial ringing, against the same.
+    assert result.head_balance_error < 0.05
 
 
 def test_slip_concentrates_on_the_interface(result):
