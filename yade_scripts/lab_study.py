@@ -178,8 +178,11 @@ def save_run(directory, name: str, case, result, extra: dict | None = None):
     rows = ["displacement_mm,load_kN_per_m"] + [f"{disp[k]:.6g},{load[k]:.6g}" for k in keep]
     write_atomic(directory / f"{name}.csv", "\n".join(rows) + "\n")
     summary = result.summary()
+    from .materials import load_material
+    material = load_material(case.material).to_dict()  # what this run's concrete was
     write_json_atomic(directory / f"{name}.json",
-                      {"name": name, "summary": summary, **(extra or {}),
+                      {"name": name, "summary": summary, "material": material,
+                       **(extra or {}),
                        **provenance(case_parameters(case), seed=getattr(case, "seed", None),
                                     wall_time_s=result.wall_s)})
 
