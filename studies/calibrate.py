@@ -132,7 +132,7 @@ CONFINED_DAMPING = 0.7
 tension tests keep LoadingSpec's 0.4). A biaxial test goes on to 4 times the UCS peak
 strain, past slips that release strain energy. Measured on the earlier calibrated
 parameters, seed 1, halving the rate: concrete_shear at 4 MPa moved 2.3% at 0.4, 0.6% at
-0.7; tunnel_rock at 192 kPa 5.7% at 0.4 (raw peak; 0.15% window-averaged), 0.12% at 0.7."""
+0.7; tunnel_rock at 192 kPa 5.7% at 0.4 (raw peak; 0.18% window-averaged), 0.12% at 0.7."""
 SPREAD_SEEDS = (1, 2, 3)
 """Packing seeds of the seed-spread report (seed_spread.csv)."""
 STEPS_TO_PEAK = 30000

@@ -287,8 +287,9 @@ def quasi_static_peak(eps_a, sig_a, window_strain: float):
     Why: when a shear band or a column of particles fails suddenly, the released strain
     energy makes the platen reaction ring for a few records (a one-record jump of 20% was
     measured in a confined rock test, absent at half the rate). That transient is inertia,
-    not strength. A window of a few per cent of the peak strain removes it and leaves the
-    peak of a smooth curve unchanged (by < 0.1% on the calibration's concrete tests)."""
+    not strength. A window of a few per cent of the peak strain removes it; on smooth
+    curves it lowers the peak by 0.04-0.2% (compression) and 0.6-0.8% (the sharper
+    tension peaks), measured on the calibration's concrete tests (tests.csv)."""
     require_non_negative("window_strain", window_strain, "(-)")
     eps_a, sig_a = np.asarray(eps_a, float), np.asarray(sig_a, float)
     if sig_a.size == 0:

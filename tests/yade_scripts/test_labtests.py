@@ -82,3 +82,21 @@ def test_elastic_modulus_scales_with_contact_young(block):
                           loading.replace(strain_per_step=0.5e-7))
     assert b.youngs_modulus_Pa / a.youngs_modulus_Pa == pytest.approx(2.0, rel=0.03)
     assert b.peak_stress_Pa == pytest.approx(a.peak_stress_Pa, rel=0.03)
+
+
+def test_quasi_static_peak_ignores_a_one_record_transient():
+    """A one-record spike (the platen force ringing after a sudden slip) is not strength:
+    the window-averaged peak is that of the smooth curve; window 0 is the raw peak."""
+    eps = np.linspace(0, 4e-3, 801)
+    sig = 1e6 * np.minimum(eps / 2e-3, 1.0)      # plateau at 1 MPa from 2e-3
+    spiky = sig.copy()
+    spiky[700] = 1.2e6
+    k, peak = labtests.quasi_static_peak(eps, spiky, 0.02 * 2e-3)
+    assert peak == pytest.approx(1e6, rel=0.03)
+    assert labtests.quasi_static_peak(eps, spiky, 0.0) == (700, pytest.approx(1.2e6))
+    # A smooth curve's peak is unchanged by the window.
+    assert labtests.quasi_static_peak(eps, sig, 0.02 * 2e-3)[1] == pytest.approx(1e6, rel=1e-3)
+    with pytest.raises(ValueError, match="window_strain"):
+        labtests.quasi_static_peak(eps, sig, -1.0)
+    with pytest.raises(ValueError, match="peak_window"):
+        LoadingSpec(peak_window=0.7)
