@@ -121,8 +121,10 @@ confined rock with a high contact friction hardens slowly and its stress rises a
 (stick-slip) at large strain, where a peak would measure the end of the test."""
 CONCRETE_STEPS_TO_PEAK = 15000
 """The concrete's uniaxial and tension tests: rate-independent to 0.8-1.2% at this budget
-(rate_checks.csv); its biaxial tests run at STEPS_TO_PEAK (``Case.confined_steps_to_peak``):
-at 15,000 with damping 0.7 their peaks moved by 3.6% and 4.1% when the rate was halved."""
+(rate_checks.csv); their biaxial tests run slower (``Case.confined_steps_to_peak``):
+concrete_shear at STEPS_TO_PEAK, concrete_pullout at twice it. Halving the rate moved the
+biaxial peaks (damping 0.7) by 3.6% and 4.1% at 15,000 steps, 0.36% and 2.2% at 30,000,
+concrete_pullout's by 0.27% at 60,000."""
 RIDGE = 0.01
 """Weight of the prior Jacobian: about that of one extra evaluation 0.1 away in log knob."""
 MAX_LOG_STEP = 0.5
@@ -232,7 +234,9 @@ CASES = {
         targets={"ucs": 38e6, "youngs_modulus": aci_318_modulus_Pa(38e6),
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 38e6, 0.25 * 38e6),
-        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS),
+        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS,
+        # At 30,000 its 3.8 MPa biaxial peak moved by 2.23% when the rate was halved.
+        confined_steps_to_peak=2 * STEPS_TO_PEAK),
     "concrete_shear": Case(
         "concrete_shear", "concrete of the direct-shear blocks (Spang 1988)",
         mean_diameter_m=0.004, size_ratio=1.66,
