@@ -22,6 +22,7 @@ thickness t (conventions.py), for balls of radius R:
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -81,6 +82,12 @@ class BoltBodyParameters:
     @classmethod
     def paper_tunnel(cls) -> "BoltBodyParameters":
         return cls.from_table(tunnel_parameters())
+
+    def with_density_scale(self, scale: float) -> "BoltBodyParameters":
+        """Mass scaling (-): the same body with its density times scale (1 = none)."""
+        require_positive("bolt density scale", scale, "(-)")
+        return self if scale == 1.0 else dataclasses.replace(
+            self, density_kg_per_m3=self.density_kg_per_m3 * scale)
 
     # --- derived quantities of the YADE bond between two balls of radius R in a slab t ---
     def bond_area_m2(self, radius_m: float, slab_thickness_m: float) -> float:

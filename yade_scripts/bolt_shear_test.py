@@ -29,13 +29,12 @@ Failure mode rule (``failure_mode``):
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import scene
+from . import force_balance, scene
 from .bolt import BoltBodyParameters, bolt_bond_states
 from .conventions import force_per_unit_thickness, slab_thickness_m
 from .cracks import CrackRecorder
@@ -167,10 +166,7 @@ def build(test: DirectShearTest):
     O.engines = scene.planar_engines(interaction_radius_factor=bonding_radius_factor(packing),
                                      damping=test.damping, after_interactions=[pim.engine()],
                                      after_newton=[watch.engine()])
-    body = test.body
-    if test.bolt_density_scale != 1.0:
-        body = dataclasses.replace(body, density_kg_per_m3=body.density_kg_per_m3
-                                   * test.bolt_density_scale)
+    body = test.body.with_density_scale(test.bolt_density_scale)
     x = 0.5 * L
     bolt = install_bolt(pim, (x, 0.0), (x, 2 * H + test.shear_gap_m), test.bolt_diameter_m,
                         body)
@@ -259,19 +255,11 @@ def run_direct_shear(test: DirectShearTest) -> DirectShearResult:
         bolt_bonds=bonds,
         shear_plane_y_m=parts["shear_plane_y_m"],
         failure_mode=failure_mode(test, parts, cracks, broken_y),
-        balance_error=_balance_error(curve, peak), particles=len(parts["rock"]),
+        # The moving box's force vibrates with the upper block: compare its mean.
+        balance_error=force_balance.gap_of_means(curve["shear_N"], curve["box_force_N"],
+                                                 curve["shear_N"], min_records=15),
+        particles=len(parts["rock"]),
         steps=O.iter, dt_s=O.dt, wall_s=time.time() - started)
-
-
-def _balance_error(curve, peak, window: int = 15) -> float:
-    """|mean moving-box force - mean fixed-box reaction| over the peak, both averaged from
-    30% of the peak to the peak (the box force's vibration averages out)."""
-    k = int(np.argmax(curve["shear_N"]))
-    idx = np.arange(k + 1)
-    sel = idx[curve["shear_N"][idx] >= 0.3 * peak]
-    if len(sel) < window or peak <= 0:
-        return math.nan
-    return float(abs(np.mean(curve["box_force_N"][sel]) - np.mean(curve["shear_N"][sel])) / peak)
 
 
 def failure_mode(test: DirectShearTest, parts, cracks, broken_y) -> str:

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import scene
+from . import force_balance, scene
 from .bolt import BoltBodyParameters, bolt_bond_states
 from .conventions import force_per_unit_thickness, slab_thickness_m
 from .cracks import CrackRecorder
@@ -134,8 +134,8 @@ class PullOutResult:
     failure_mode: str
     failed_interface_fraction: float
     off_interface_cracks: int
-    balance_error: float  # mean |pull - reaction| / peak on the rising branch (-)
-    head_balance_error: float  # |mean head force - mean reaction| / peak, same window (-)
+    balance_error: float  # force_balance.mean_gap of pull and reaction (-)
+    head_balance_error: float  # force_balance.gap_of_means, head force and reaction (-)
     rock_displacement_profile: dict
     particles: int
     steps: int
@@ -178,10 +178,7 @@ def build(test: PullOutTest):
                                      after_newton=[watch.engine()])
     x = 0.5 * test.width_m
     top = test.height_m
-    body = test.body
-    if test.bolt_density_scale != 1.0:
-        body = dataclasses.replace(body, density_kg_per_m3=body.density_kg_per_m3
-                                   * test.bolt_density_scale)
+    body = test.body.with_density_scale(test.bolt_density_scale)
     bolt = install_bolt(pim, (x, top - test.embedment_m), (x, top + test.head_length_m),
                         test.bolt_diameter_m, body)
     O.dt = 1e-12
@@ -279,34 +276,13 @@ def run_pullout(test: PullOutTest) -> PullOutResult:
         curve=curve, peak_N=peak, displacement_at_peak_m=float(curve["displacement_m"][k]),
         slab_thickness_m=parts["slab_thickness_m"], cracks=cracks, contacts=contacts,
         bolt_bonds_broken=broken, failure_mode=mode, failed_interface_fraction=failed_fraction,
-        off_interface_cracks=off, balance_error=_balance_error(curve, peak),
-        head_balance_error=_head_balance_error(curve, peak),
+        off_interface_cracks=off,
+        balance_error=force_balance.mean_gap(curve["pull_N"], curve["reaction_N"]),
+        # The head force rings with the bolt's axial vibration: its mean is the load.
+        head_balance_error=force_balance.gap_of_means(curve["pull_N"], curve["head_force_N"],
+                                                      curve["reaction_N"]),
         rock_displacement_profile=_rock_displacement_profile(parts, test),
         particles=len(parts["rock"]), steps=O.iter, dt_s=O.dt, wall_s=time.time() - started)
-
-
-def _balance_error(curve, peak) -> float:
-    """Mean |pull at the bolt - support reaction| over the peak, from 30% of the peak on
-    the rising branch to the peak (quasi-static part of the test)."""
-    k = int(np.argmax(curve["pull_N"]))
-    rising = np.arange(k + 1)
-    sel = rising[curve["pull_N"][rising] >= 0.3 * peak]
-    if len(sel) == 0 or peak <= 0:
-        return math.nan
-    return float(np.mean(np.abs(curve["pull_N"][sel] - curve["reaction_N"][sel])) / peak)
-
-
-def _head_balance_error(curve, peak) -> float:
-    """|mean force at the pulled ball - mean support reaction| over the peak, both averaged
-    over the window of _balance_error (the head force rings with the bolt's axial
-    vibration; its mean is the quasi-static load at the pulled end)."""
-    k = int(np.argmax(curve["pull_N"]))
-    rising = np.arange(k + 1)
-    sel = rising[curve["pull_N"][rising] >= 0.3 * peak]
-    if len(sel) == 0 or peak <= 0:
-        return math.nan
-    return float(abs(np.mean(curve["head_force_N"][sel]) - np.mean(curve["reaction_N"][sel]))
-                 / peak)
 
 
 def _contacts_with_slip(parts) -> dict:
