@@ -2,6 +2,7 @@
 # Included by the main Makefile, which defines YADE, PY, deps and the engine build.
 LAB_SOURCES := yade_scripts/pullout_test.py yade_scripts/bolt_shear_test.py \
                yade_scripts/lab_study.py yade_scripts/back_analysis.py yade_scripts/cracks.py \
+               yade_scripts/force_balance.py yade_scripts/bolted_block.py \
                yade_scripts/pim_engine.py yade_scripts/bolt.py yade_scripts/interface.py \
                data/materials/concrete_pullout.json data/materials/concrete_shear.json
 

@@ -25,6 +25,7 @@ GENERIC_ROCK = CpmParams(young_Pa=2e9, ks_over_kn=0.3, friction_angle_deg=30.0,
 class BoltedBlock:
     """A rectangular bonded block [0, width] x [0, height] (m) with straight bolts.
 
+    rock: CpmParams, or a calibrated material (materials.CalibratedMaterial).
     bolts: ((x0, y0), (x1, y1)) end points of each bolt (m).
     """
     width_m: float = 10.0

@@ -1,7 +1,6 @@
 """Tables and figures of the laboratory validation studies (results/<test>/)."""
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
@@ -124,7 +123,3 @@ def base_parameter_values(case) -> dict:
             out[name] = float(value)
     return out
 
-
-def jsonable(d: dict) -> dict:
-    return json.loads(json.dumps(d, default=lambda v: v.tolist() if isinstance(v, np.ndarray)
-                                 else str(v)))

@@ -38,17 +38,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import force_balance, scene
+from . import force_balance
 from .bolt import BoltBodyParameters, bolt_bond_states
-from .conventions import force_per_unit_thickness, slab_thickness_m
+from .bolted_block import BoltedBlock, build_bolted_block
+from .conventions import force_per_unit_thickness
 from .cracks import CrackRecorder
-from .guards import EnergyWatch, check_timestep, stable_timestep_s
+from .guards import EnergyWatch, check_timestep
 from .interface import Corrections, InterfaceParameters
 from .materials import load_material
-from .pim_engine import PimInterface, install_bolt
-from .rock import add_bonded_rock, bond, bonding_radius_factor
 from .runners import run_until
-from .specimen import SpecimenSpec, generate_packing
 from .validation import require_non_negative, require_positive
 
 CONE_MIN_CRACKS = 10
@@ -117,10 +115,6 @@ class PullOutTest:
     def replace(self, **changes) -> "PullOutTest":
         return dataclasses.replace(self, **changes)
 
-    def summary(self) -> dict:
-        d = dataclasses.asdict(self)
-        return d
-
 
 @dataclass
 class PullOutResult:
@@ -163,26 +157,21 @@ class PullOutResult:
 def build(test: PullOutTest):
     """Build the scene (O.reset() first); returns a dict of its parts."""
     from yade import O
-    O.reset()
     material = load_material(test.material)
     d = test.mean_diameter_m or material.mean_diameter_m
-    packing = generate_packing(SpecimenSpec(width_m=test.width_m, height_m=test.height_m,
-                                            mean_diameter_m=d, size_ratio=material.size_ratio,
-                                            seed=test.seed))
-    rock = list(add_bonded_rock(packing, material))
-    t = slab_thickness_m(d)
-    pim = PimInterface(test.interface, t, test.corrections)
-    watch = EnergyWatch(max_kinetic_energy_J=1e3, period=500)
-    O.engines = scene.planar_engines(interaction_radius_factor=bonding_radius_factor(packing),
-                                     damping=test.damping, after_interactions=[pim.engine()],
-                                     after_newton=[watch.engine()])
     x = 0.5 * test.width_m
     top = test.height_m
-    body = test.body.with_density_scale(test.bolt_density_scale)
-    bolt = install_bolt(pim, (x, top - test.embedment_m), (x, top + test.head_length_m),
-                        test.bolt_diameter_m, body)
-    O.dt = 1e-12
-    bond()
+    watch = EnergyWatch(max_kinetic_energy_J=1e3, period=500)
+    pim, (bolt,), rock = build_bolted_block(BoltedBlock(
+        width_m=test.width_m, height_m=top, mean_diameter_m=d,
+        size_ratio=material.size_ratio, seed=test.seed, rock=material,
+        bolts=(((x, top - test.embedment_m), (x, top + test.head_length_m)),),
+        bolt_diameter_m=test.bolt_diameter_m,
+        body=test.body.with_density_scale(test.bolt_density_scale),
+        interface=test.interface, corrections=test.corrections, damping=test.damping,
+        timestep_safety=test.timestep_safety), after_newton=[watch.engine()])
+    rock = list(rock)
+    t = pim.slab_thickness_m
     cracks = CrackRecorder(rock)
     xy = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in rock])
     radii = np.array([O.bodies[i].shape.radius for i in rock])
@@ -202,7 +191,7 @@ def build(test: PullOutTest):
     head = bolt.ball_ids[-1]
     O.bodies[head].state.blockedDOFs = "xyzXYZ"
     bolt_y0 = np.array([O.bodies[i].state.pos[1] for i in bolt.ball_ids])
-    O.dt = stable_timestep_s(pim, test.timestep_safety)
+    # Holding the head (a bolt ball like the others) leaves the checked time step valid.
     check_timestep(O.dt, pim)
     sides = []
     if test.confining_stress_Pa > 0:

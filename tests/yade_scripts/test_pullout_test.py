@@ -1,7 +1,5 @@
 """The pull-out test, reduced (coarse concrete, a smaller block, a shorter bolt): the
 physics the full study (make pullout) rests on."""
-import math
-
 import numpy as np
 import pytest
 
@@ -62,4 +60,5 @@ def test_bad_input_is_refused_before_anything_runs():
         PullOutTest(embedment_m=0.6, height_m=0.5)
     with pytest.raises(ValueError, match="plate_clear_radius_m"):
         PullOutTest(plate_clear_radius_m=0.5, width_m=0.8)
-    assert math.isfinite(REDUCED.embedment_m)
+    with pytest.raises(ValueError, match="confining_stress_Pa"):
+        PullOutTest(confining_stress_Pa=-1e6)
