@@ -36,10 +36,11 @@ import numpy as np
 
 from . import force_balance, scene
 from .bolt import BoltBodyParameters, bolt_bond_states
-from .conventions import force_per_unit_thickness, slab_thickness_m
+from .conventions import slab_thickness_m
 from .cracks import CrackRecorder
 from .guards import EnergyWatch, check_timestep, stable_timestep_s
 from .interface import Corrections, InterfaceParameters
+from .lab_result import LabResult
 from .materials import load_material
 from .pim_engine import PimInterface, install_bolt
 from .rock import add_bonded_rock, bond, bonding_radius_factor
@@ -114,35 +115,15 @@ class DirectShearTest:
 
 
 @dataclass
-class DirectShearResult:
-    curve: dict  # arrays: iter, time_s, displacement_m, shear_N (fixed box), box_force_N
-    peak_N: float
-    displacement_at_peak_m: float
-    slab_thickness_m: float
-    cracks: dict
+class DirectShearResult(LabResult):
+    """curve: iter, time_s, displacement_m, shear_N (fixed box), box_force_N."""
     broken_bonds_y_m: list  # height of each broken bolt bond (m)
     bolt_bonds: list        # every bond of the bolt: {'y_m', 'intact'}, bottom to top
     shear_plane_y_m: float
-    failure_mode: str
-    balance_error: float
-    particles: int
-    steps: int
-    dt_s: float
-    wall_s: float
 
-    @property
-    def peak_per_unit_thickness_N(self) -> float:
-        return force_per_unit_thickness(self.peak_N, self.slab_thickness_m)
-
-    def summary(self) -> dict:
-        return {"peak_N": self.peak_N, "peak_kN_per_m": self.peak_per_unit_thickness_N / 1e3,
-                "disp_at_peak_mm": self.displacement_at_peak_m * 1e3,
-                "failure_mode": self.failure_mode, "cracks": int(len(self.cracks["kind"])),
-                "broken_bolt_bonds_y_mm": [round(y * 1e3, 2) for y in self.broken_bonds_y_m],
-                "shear_plane_y_mm": self.shear_plane_y_m * 1e3,
-                "balance_error": self.balance_error, "particles": self.particles,
-                "steps": self.steps, "dt_s": self.dt_s, "wall_s": self.wall_s,
-                "slab_thickness_m": self.slab_thickness_m}
+    def details(self) -> dict:
+        return {"broken_bolt_bonds_y_mm": [round(y * 1e3, 2) for y in self.broken_bonds_y_m],
+                "shear_plane_y_mm": self.shear_plane_y_m * 1e3}
 
 
 def build(test: DirectShearTest):

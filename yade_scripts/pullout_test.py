@@ -41,10 +41,10 @@ import numpy as np
 from . import force_balance
 from .bolt import BoltBodyParameters, bolt_bond_states
 from .bolted_block import BoltedBlock, build_bolted_block
-from .conventions import force_per_unit_thickness
 from .cracks import CrackRecorder
 from .guards import EnergyWatch, check_timestep
 from .interface import Corrections, InterfaceParameters
+from .lab_result import LabResult
 from .materials import load_material
 from .runners import run_until
 from .validation import require_non_negative, require_positive
@@ -117,41 +117,20 @@ class PullOutTest:
 
 
 @dataclass
-class PullOutResult:
-    curve: dict          # arrays: iter, time_s, displacement_m, pull_N, head_force_N, reaction_N
-    peak_N: float
-    displacement_at_peak_m: float
-    slab_thickness_m: float
-    cracks: dict
+class PullOutResult(LabResult):
+    """curve: iter, time_s, displacement_m, pull_N, head_force_N, reaction_N."""
     contacts: dict       # interface contacts at the end, with slip_m
     bolt_bonds_broken: int
-    failure_mode: str
     failed_interface_fraction: float
     off_interface_cracks: int
-    balance_error: float  # force_balance.mean_gap of pull and reaction (-)
     head_balance_error: float  # force_balance.gap_of_means, head force and reaction (-)
     rock_displacement_profile: dict
-    particles: int
-    steps: int
-    dt_s: float
-    wall_s: float
 
-    @property
-    def peak_per_unit_thickness_N(self) -> float:
-        return force_per_unit_thickness(self.peak_N, self.slab_thickness_m)
-
-    def summary(self) -> dict:
-        return {"peak_N": self.peak_N, "peak_kN_per_m": self.peak_per_unit_thickness_N / 1e3,
-                "disp_at_peak_mm": self.displacement_at_peak_m * 1e3,
-                "failure_mode": self.failure_mode,
-                "failed_interface_fraction": self.failed_interface_fraction,
+    def details(self) -> dict:
+        return {"failed_interface_fraction": self.failed_interface_fraction,
                 "off_interface_cracks": self.off_interface_cracks,
-                "cracks": int(len(self.cracks["kind"])),
                 "bolt_bonds_broken": self.bolt_bonds_broken,
-                "balance_error": self.balance_error,
-                "head_balance_error": self.head_balance_error, "particles": self.particles,
-                "steps": self.steps, "dt_s": self.dt_s, "wall_s": self.wall_s,
-                "slab_thickness_m": self.slab_thickness_m}
+                "head_balance_error": self.head_balance_error}
 
 
 def build(test: PullOutTest):
