@@ -16,6 +16,12 @@ $(CALIB_DIR)/materials.csv: $(CALIB_SOURCES) | deps
 specimens-report: | deps
 	$(PY) studies/specimens_report.py
 
-# UCS against specimen width, the justification of the calibration specimen size.
-specimen-size: | deps
-	$(YADE) -n -j1 -x studies/specimen_size.py
+# UCS against specimen width, the justification of the calibration specimen size
+# (the concrete and the rock, each at its calibrated parameters).
+specimen-size: $(CALIB_DIR)/specimen_size.csv $(CALIB_DIR)/specimen_size_tunnel_rock.csv
+
+$(CALIB_DIR)/specimen_size.csv: studies/specimen_size.py $(CALIB_DIR)/materials.csv | deps
+	$(YADE) -n -j1 -x studies/specimen_size.py --material=concrete_shear
+
+$(CALIB_DIR)/specimen_size_tunnel_rock.csv: studies/specimen_size.py $(CALIB_DIR)/materials.csv | deps
+	$(YADE) -n -j1 -x studies/specimen_size.py --material=tunnel_rock

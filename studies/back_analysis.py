@@ -7,7 +7,8 @@ are fitted to the peak load and the displacement at peak of the lab test
 metre of thickness as the paper's PFC2D curves), by the quasi-Newton search of
 yade_scripts/back_analysis.py, on the full-size scene of each study. Acceptance: the
 issue's bounds (peak within 10%, displacement within 25%); the search aims at half of
-them so the fitted case keeps a margin.
+them so the fitted case keeps a margin. A refit (after a change of the concrete or the
+scene) starts from the stored fit, a first fit from the physics estimate.
 
 Outputs
   data/fitted/<test>.json               fitted values (loaded by every lab study)
@@ -42,6 +43,19 @@ JACOBIAN_GUESS = {
 }
 
 
+def start_point(test: str):
+    """The stored fit if there is one (a refit after a change of the scene or of the
+    concrete then needs one run when the fit still holds), else the physics estimate
+    (``lab_study.starting_values``); and which it is."""
+    try:
+        stored = lab_study.load_fitted(test)
+    except FileNotFoundError:
+        stored = {}
+    if set(stored) == set(lab_study.FITTED_PARAMETERS[test]):
+        return stored, str(lab_study.fitted_path(test).relative_to(REPO))
+    return lab_study.starting_values(test), "lab_study.starting_values"
+
+
 def fit(test: str) -> dict:
     started = time.time()
     peak_kN, disp_mm = lab_study.lab_targets(test)
@@ -58,7 +72,8 @@ def fit(test: str) -> dict:
                            case, result)
         return lab_study.measured(result)
 
-    params, outputs, converged = broyden_fit(run, lab_study.starting_values(test), targets,
+    start, started_from = start_point(test)
+    params, outputs, converged = broyden_fit(run, start, targets,
                                              JACOBIAN_GUESS[test], max_runs=6, log=log)
     errors = {"peak_kN": outputs[0] / peak_kN - 1, "disp_at_peak_mm": outputs[1] / disp_mm - 1}
     accepted = all(abs(errors[k]) <= ACCEPT[k] for k in ACCEPT)
@@ -69,8 +84,9 @@ def fit(test: str) -> dict:
         "achieved": {"peak_kN_per_m": outputs[0], "disp_at_peak_mm": outputs[1]},
         "targets": {"peak_kN_per_m": peak_kN, "disp_at_peak_mm": disp_mm},
         "rel_errors": errors, "accepted_within": ACCEPT, "accepted": accepted,
-        "converged_within_aim": converged, "runs": len(log),
-        **provenance({"targets": [t.__dict__ for t in targets]}, wall_time_s=time.time() - started)})
+        "converged_within_aim": converged, "runs": len(log), "started_from": started_from,
+        **provenance({"targets": [t.__dict__ for t in targets], "start": start},
+                     wall_time_s=time.time() - started)})
     return {"test": test, "params": params, "accepted": accepted}
 
 

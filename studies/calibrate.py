@@ -16,14 +16,16 @@ Set-up
                       particles in 200 x 192 m; mean radius near 1 m, see the brief).
   Concrete moduli: ACI 318-19 sec. 19.2.2.1(b), normalweight concrete,
     E_c = 4700 sqrt(f'c) MPa with f'c the UCS: 28.97 GPa (38 MPa), 29.73 GPa (40 MPa).
-  Specimens: ``labtests.lab_specimen``, 20 mean diameters wide, twice as high (the width
-    is justified by ``studies/specimen_size.py``). Packing seeds: the concretes' targets
-    (UCS, E, nu) are met by the mean over seeds 1-3 (``Case.seeds``): at this size the
-    UCS of one packing differs from another's by up to 18%, so a one-seed calibration
-    would calibrate that packing. tunnel_rock is calibrated on seed 1 (its evaluation
-    holds two biaxial tests; three seeds would triple a 2.5-minute evaluation); for every
-    material the spread over seeds 1-3 is measured with the calibrated parameters and
-    written to seed_spread.csv.
+  Specimens: ``labtests.lab_specimen``, twice as high as wide: the concretes 30 mean
+    diameters wide (1,870 particles), the rock 20 (828): ``studies/specimen_size.py``
+    measures, over five seeds, the width beyond which the mean UCS changes by less than
+    2%. Packing seeds: every target is met
+    by the mean over seeds 1-3 (``Case.seeds``): at this size the UCS of one packing
+    differs from another's by up to 18% (the rock's nu by 0.12), so a one-seed
+    calibration would calibrate that packing. tunnel_rock's c and phi come from the
+    Mohr-Coulomb fit through the mean peak of the three seeds at each confining stress
+    (``Case.mohr_coulomb_on_all_seeds``); the concretes' c and phi (reported, not
+    targets) from seed 1. The spread over seeds 1-3 is written to seed_spread.csv.
   Concrete Poisson's ratio: 0.2 (EN 1992-1-1:2004 3.1.3(4)), a target added here so that
     ks/kn is fitted, not chosen.
   Fixed parameters (model no more than needed): size ratio 1.66; relative ductility 30;
@@ -53,22 +55,24 @@ Back-analysis (automated; no hand tuning)
   ``--max-iterations=N`` at or below the evaluations logged, it re-evaluates the best one
   and writes the report (how a search cut short by the time budget is finished).
   One evaluation: a UCS test per seed of ``Case.seeds``, plus (tunnel_rock) two biaxial
-  tests for the Mohr-Coulomb fit through the three peaks (first seed). The search starts
+  tests per seed for the Mohr-Coulomb fit through the three mean peaks. The search starts
   from the stored calibration if there is one (``start_params``), else from
   ``Case.start``.
-Loading: the rate reaches the expected peak strain in ``steps_to_peak`` steps; biaxial
-  tests at the UCS test's rate with local damping ``CONFINED_DAMPING`` (0.7); every
+Loading: the rate reaches the expected peak strain in ``steps_to_peak`` steps (tension
+  ``TENSION_RATE_FACTOR`` times slower); biaxial tests at ``confined_steps_to_peak`` with
+  local damping ``CONFINED_DAMPING`` (0.7); every
   strength is the peak of the stress averaged over 2% of the peak strain
   (``labtests.quasi_static_peak``).
 Report (with the calibrated parameters): UCS, E50, nu, biaxial at two confining stresses
-and the Mohr-Coulomb fit, direct tension; loading-rate checks (UCS, tension and one
-biaxial repeated at half the rate, first seed); the seed spread (seed_spread.csv); cost
+and the Mohr-Coulomb fit, direct tension (every seed); loading-rate checks (UCS and
+tension: the mean over the seeds at half the rate; one biaxial, first seed); the seed
+spread (seed_spread.csv); cost
 of every test (particles, contacts, steps, wall time).
 
 Known limits (see results/calibration/*.csv for the numbers)
   * One packing of 828 particles is not the material: its UCS differs from another
-    seed's by several to 18 per cent (seed_spread.csv). The concretes are calibrated on
-    the mean of three seeds, tunnel_rock on seed 1 only.
+    seed's by several to 18 per cent (seed_spread.csv). Every material is calibrated on
+    the mean of three seeds.
   * The rock's strength envelope is curved over 0-384 kPa: the Mohr-Coulomb line that
     meets c and phi passes above the measured UCS (materials.csv, row ucs).
 
@@ -76,7 +80,8 @@ Outputs (produced here; ``make calibrate``)
   data/materials/<name>.json           calibrated parameters, loaded by every study
   results/calibration/materials.csv    material, property, unit, target, achieved, rel_error
   results/calibration/tests.csv        every final test: peak, E, nu, rate, cost
-  results/calibration/rate_checks.csv  peak at the rate and at half of it
+  results/calibration/rate_checks.csv  peak at the rate and at half of it (the mean over
+                                       the seeds, then one row per seed)
   results/calibration/seed_spread.csv  UCS, E, nu (and c, phi) per seed 1-3; mean, std
   results/calibration/iterations.csv   the search history
   results/calibration/<name>_stress_strain.png, <name>_mohr_coulomb.png
@@ -119,9 +124,12 @@ BIAXIAL_STRAIN_WINDOW = 4.0
 """A biaxial test's strength is its peak up to this many times the UCS test's peak strain:
 confined rock with a high contact friction hardens slowly and its stress rises and drops
 (stick-slip) at large strain, where a peak would measure the end of the test."""
-CONCRETE_STEPS_TO_PEAK = 15000
-"""The concrete's uniaxial and tension tests: rate-independent to 0.8-1.2% at this budget
-(rate_checks.csv); their biaxial tests run slower (``Case.confined_steps_to_peak``):
+CONCRETE_STEPS_TO_PEAK = 22500
+"""The concretes' uniaxial tests (tension: ``TENSION_RATE_FACTOR`` times slower). 15,000
+steps kept 20-wide specimens rate-independent to 0.8-1.1%, but left 30-wide ones at
+1.6-1.9% (seed 1): a stress wave needs more steps to cross a wider specimen, so the budget
+scales with the width, 15,000 x 30 / 20. Their biaxial tests run slower
+(``Case.confined_steps_to_peak``):
 concrete_shear at STEPS_TO_PEAK, concrete_pullout at twice it. Halving the rate moved the
 biaxial peaks (damping 0.7) by 3.6% and 4.1% at 15,000 steps, 0.36% and 2.2% at 30,000,
 concrete_pullout's by 0.27% at 60,000."""
@@ -129,6 +137,11 @@ RIDGE = 0.01
 """Weight of the prior Jacobian: about that of one extra evaluation 0.1 away in log knob."""
 MAX_LOG_STEP = 0.5
 WIDTH_PARTICLES = 20
+"""Specimen width (mean diameters) of the rock's calibration (height twice the width)."""
+CONCRETE_WIDTH_PARTICLES = 30
+"""The concretes' specimen width: the smallest whose mean UCS over five seeds is within 2%
+of that at 60 diameters (-0.3%; 20 diameters: -8.0%; results/calibration/
+specimen_size.csv, ``studies/specimen_size.py``)."""
 CONFINED_DAMPING = 0.7
 """NewtonIntegrator local damping of the biaxial tests (PFC's default 0.7; the uniaxial and
 tension tests keep LoadingSpec's 0.4). A biaxial test goes on to 4 times the UCS peak
@@ -140,6 +153,11 @@ SPREAD_SEEDS = (1, 2, 3)
 STEPS_TO_PEAK = 30000
 """Loading rate: the expected peak strain is reached in this many steps (15,000 left the
 rock's flat-topped UCS peak 3.9% rate-dependent)."""
+TENSION_RATE_FACTOR = 2
+"""Tension tests run this many times slower than the UCS test of their material. Measured
+on seed 1 (tensile strength, steps to the UCS peak strain): tunnel_rock 80.1, 76.3, 75.0
+kPa at 30,000, 60,000, 120,000; concrete_shear 10.31, 10.04, 9.84 MPa at 15,000, 30,000,
+60,000 (30-wide): the tensile peak keeps falling by about 2% per halving at the UCS rate."""
 
 
 def aci_318_modulus_Pa(fc_Pa: float) -> float:
@@ -177,12 +195,18 @@ class Case:
     confined_steps_to_peak: int = STEPS_TO_PEAK
     """Rate of the biaxial tests: the UCS peak strain in this many steps."""
     seeds: tuple = (1,)
-    """Packing seeds the uniaxial targets (UCS, E, nu) are met on, as their mean; the
-    biaxial tests and the Mohr-Coulomb fit use the first seed only (their cost)."""
+    """Packing seeds the uniaxial targets (UCS, E, nu) are met on, as their mean."""
+    mohr_coulomb_on_all_seeds: bool = False
+    """Whether the biaxial tests run on every seed (c and phi from the mean peaks) or on
+    the first only (their cost, for a material without c and phi targets)."""
 
     @property
     def seed(self) -> int:
         return self.seeds[0]
+
+    @property
+    def mohr_coulomb_seeds(self) -> tuple:
+        return self.seeds if self.mohr_coulomb_on_all_seeds else self.seeds[:1]
 
     def search_targets(self) -> dict:
         t = dict(self.targets)
@@ -199,6 +223,11 @@ class Case:
     def loading(self, **changes) -> labtests.LoadingSpec:
         return labtests.quasi_static_loading(self.expected_peak_strain(), self.steps_to_peak,
                                              **changes)
+
+    def tension_loading(self) -> labtests.LoadingSpec:
+        return labtests.quasi_static_loading(self.expected_peak_strain(),
+                                             TENSION_RATE_FACTOR * self.steps_to_peak,
+                                             kind="tension")
 
     def confined_loading(self, sigma3_Pa: float, ucs_peak_strain: float) -> labtests.LoadingSpec:
         """Biaxial test at sigma3_Pa (Pa): the rate of confined_steps_to_peak, the UCS
@@ -235,6 +264,7 @@ CASES = {
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 38e6, 0.25 * 38e6),
         steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS,
+        width_particles=CONCRETE_WIDTH_PARTICLES,
         # At 30,000 its 3.8 MPa biaxial peak moved by 2.23% when the rate was halved.
         confined_steps_to_peak=2 * STEPS_TO_PEAK),
     "concrete_shear": Case(
@@ -246,7 +276,8 @@ CASES = {
         targets={"ucs": 40e6, "youngs_modulus": aci_318_modulus_Pa(40e6),
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 40e6, 0.25 * 40e6),
-        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS),
+        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS,
+        width_particles=CONCRETE_WIDTH_PARTICLES),
     "tunnel_rock": Case(
         "tunnel_rock", "sandstone of the tunnel (design report: E, nu, c, phi)",
         mean_diameter_m=1.9, size_ratio=1.66,
@@ -255,7 +286,8 @@ CASES = {
                         density_kg_m3=2600),
         targets={"youngs_modulus": 200e6, "poissons_ratio": 0.21, "cohesion": 100e3,
                  "friction_angle": 35.0},
-        confining_Pa=(0.5 * 384e3, 1.0 * 384e3), calibrate_mohr_coulomb=True),
+        confining_Pa=(0.5 * 384e3, 1.0 * 384e3), calibrate_mohr_coulomb=True,
+        seeds=SPREAD_SEEDS, mohr_coulomb_on_all_seeds=True),
 }
 
 # Knob of each target: how a multiplier m changes the CPM parameters.
@@ -314,28 +346,50 @@ UCS_PROPERTIES = {"ucs": "peak_stress_Pa", "youngs_modulus": "youngs_modulus_Pa"
                   "poissons_ratio": "poissons_ratio"}
 
 
-def evaluate(case: Case, cpm: CpmParams, packings, *, mohr_coulomb: bool, ucs_tests=None):
-    """Properties (PROPERTY_UNITS) of cpm, the tests run for them (first: the first seed's
-    UCS test, then its biaxial tests), and the UCS tests of every seed. UCS, E and nu are
-    means over ``packings`` (one per seed of case.seeds); c and phi are fitted on the
-    first packing. ucs_tests: UCS tests already run on these packings (reused)."""
-    loading = case.loading()
-    ucs_tests = list(ucs_tests or [labtests.run_test(p, cpm, loading) for p in packings])
+@dataclass
+class Evaluation:
+    """One evaluation of a parameter set: its properties (PROPERTY_UNITS) and the tests
+    run for them, per packing seed (first the UCS test, then the biaxial tests)."""
+    props: dict
+    by_seed: dict
+
+    @property
+    def tests(self):
+        """The first seed's tests (curves, rate checks, regression data)."""
+        return next(iter(self.by_seed.values()))
+
+    @property
+    def ucs_tests(self):
+        return [t[0] for t in self.by_seed.values()]
+
+
+def evaluate(case: Case, cpm: CpmParams, packings, *, mohr_coulomb: bool,
+             done: Evaluation | None = None) -> Evaluation:
+    """Properties of cpm on ``packings`` (one per seed of case.seeds). UCS, E and nu are
+    means over the seeds. c and phi: a Mohr-Coulomb fit through the mean peak at each
+    confining stress (UCS included) over ``case.mohr_coulomb_seeds``. done: an earlier
+    evaluation of the same cpm whose tests are reused (the tests are deterministic)."""
+    by_seed = {s: list(t) for s, t in (done.by_seed.items() if done else ())}
+    for seed, packing in zip(case.seeds, packings):
+        if seed not in by_seed:
+            by_seed[seed] = [labtests.run_test(packing, cpm, case.loading())]
+    ucs_tests = [t[0] for t in by_seed.values()]
     props = {k: float(np.mean([getattr(t, a) for t in ucs_tests]))
              for k, a in UCS_PROPERTIES.items()}
-    ucs = ucs_tests[0]
-    packing = packings[0]
-    tests = [ucs]
     if mohr_coulomb:
-        s3 = [0.0]
-        s1 = [ucs.peak_stress_Pa]
-        for sigma3 in case.confining_Pa:
-            b = labtests.run_test(packing, cpm, case.confined_loading(sigma3, ucs.strain_at_peak))
-            tests.append(b)
-            s3.append(sigma3)
-            s1.append(b.peak_stress_Pa)
-        props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(s3, s1)
-    return props, tests, ucs_tests
+        mc_seeds = case.mohr_coulomb_seeds
+        for seed, packing in zip(case.seeds, packings):
+            if seed not in mc_seeds or len(by_seed[seed]) > 1:
+                continue
+            ucs = by_seed[seed][0]
+            by_seed[seed] += [labtests.run_test(packing, cpm,
+                                                case.confined_loading(s3, ucs.strain_at_peak))
+                              for s3 in case.confining_Pa]
+        sigma3 = [0.0, *case.confining_Pa]
+        sigma1 = [float(np.mean([by_seed[s][i].peak_stress_Pa for s in mc_seeds]))
+                  for i in range(len(sigma3))]
+        props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(sigma3, sigma1)
+    return Evaluation(props, by_seed)
 
 
 def fit_affine_model(xs, ys, jac_prior, ridge=RIDGE):
@@ -359,7 +413,7 @@ def fit_affine_model(xs, ys, jac_prior, ridge=RIDGE):
 
 def calibrate(case: Case, log_rows: list, history=()):
     """Successive affine-model search (module docstring) from ``start_params`` (the stored
-    calibration if there is one); returns (cpm, props, tests, ucs_tests, packings).
+    calibration if there is one); returns (cpm, its Evaluation, packings).
     history: earlier evaluations (x, y) of the same case and start, resumed."""
     packings = case.packings()
     base, _ = start_params(case)
@@ -379,27 +433,27 @@ def calibrate(case: Case, log_rows: list, history=()):
         last = len(xs) + 1
     for it in range(len(xs) + 1, last + 1):
         cpm = apply_knobs(base, dict(zip(names, x)))
-        props, tests, ucs_tests = evaluate(case, cpm, packings,
-                                           mohr_coulomb=case.calibrate_mohr_coulomb)
+        ev = evaluate(case, cpm, packings, mohr_coulomb=case.calibrate_mohr_coulomb)
+        props = ev.props
         err = {n: props[n] / goal[n] - 1 for n in names}
         worst = max(abs(e) for e in err.values())
         log_rows.append(dict(material=case.name, iteration=it,
                              **{f"log_m_{n}": float(v) for n, v in zip(names, x)},
                              **{f"{n}": v for n, v in props.items()},
                              **{f"rel_error_{n}": err[n] for n in names},
-                             wall_s=sum(t.wall_s for t in tests + ucs_tests[1:])))
+                             wall_s=sum(t.wall_s for ts in ev.by_seed.values() for t in ts)))
         write_csv(OUT_DIR / f".{case.name}_iterations_in_progress.csv", log_rows)
         print(case.name, "iteration", it, {n: f"{props[n]:.4g} ({err[n]:+.1%})" for n in names},
               flush=True)
         if best is None or worst < best[0]:
-            best = (worst, cpm, props, tests, ucs_tests)
+            best = (worst, cpm, ev)
         if worst < TOLERANCE:
             break
         xs.append(x.copy())
         ys.append(np.log([max(props[n], 1e-30) for n in names]))
         x = _next_point(xs, ys, jac0, target)
     (OUT_DIR / f".{case.name}_iterations_in_progress.csv").unlink(missing_ok=True)
-    return best[1], best[2], best[3], best[4], packings
+    return best[1], best[2], packings
 
 
 def _next_point(xs, ys, jac0, target):
@@ -422,56 +476,53 @@ def load_history(case: Case, path):
             for r in rows], rows
 
 
-def report_tests(case: Case, cpm: CpmParams, packings, props, tests, ucs_tests):
-    """The full set of tests on the calibrated parameters, and the rate checks (on the
-    first seed); props and tests of the search's best evaluation are reused (the tests
-    are deterministic)."""
-    packing = packings[0]
+def report_tests(case: Case, cpm: CpmParams, packings, ev: Evaluation):
+    """The full set of tests on the calibrated parameters and the rate checks; the
+    search's best evaluation is reused (the tests are deterministic). Tension tests run on
+    every seed (the tensile strength is their mean). Rate checks: the UCS and tension
+    tests on the mean of the seeds (``labtests.mean_rate_check``; what is calibrated),
+    one biaxial test on the first seed. Returns (props, the first seed's tests with its
+    tension test, rate checks, the evaluation, the tension test of every seed)."""
     if not case.calibrate_mohr_coulomb:
-        props, tests, ucs_tests = evaluate(case, cpm, packings, mohr_coulomb=True,
-                                           ucs_tests=ucs_tests)
-    props, tests = dict(props), list(tests)
-    ucs = tests[0]
-    tension = labtests.run_test(packing, cpm, case.loading(kind="tension"))
-    tests.append(tension)
-    props["tensile_strength"] = tension.peak_stress_Pa
-    checks = [labtests.rate_check(packing, cpm, ucs.loading, base=ucs),
-              labtests.rate_check(packing, cpm, tension.loading, base=tension),
-              labtests.rate_check(packing, cpm, tests[1].loading, base=tests[1])]
-    return props, tests, checks
+        ev = evaluate(case, cpm, packings, mohr_coulomb=True, done=ev)
+    props, tests = dict(ev.props), list(ev.tests)
+    tension = [labtests.run_test(p, cpm, case.tension_loading()) for p in packings]
+    tests.append(tension[0])
+    props["tensile_strength"] = float(np.mean([t.peak_stress_Pa for t in tension]))
+    checks = [labtests.mean_rate_check(packings, cpm, case.loading(), bases=ev.ucs_tests),
+              labtests.mean_rate_check(packings, cpm, case.tension_loading(), bases=tension),
+              labtests.mean_rate_check(packings[:1], cpm, tests[1].loading, bases=tests[1:2])]
+    return props, tests, checks, ev, tension
 
 
 SPREAD_PROPERTIES = ("ucs", "youngs_modulus", "poissons_ratio", "cohesion", "friction_angle")
 
 
-def seed_spread(case: Case, cpm: CpmParams, ucs_tests, tests):
+def seed_spread(case: Case, cpm: CpmParams, ev: Evaluation):
     """Every SPREAD_SEEDS packing tested with the calibrated cpm: UCS, E, nu (UCS test),
-    and, for a material whose targets include c and phi, the biaxial tests and their
-    Mohr-Coulomb fit. Tests already run (the search's seeds) are reused. Returns
-    (rows of seed_spread.csv, tests run here)."""
-    done = dict(zip(case.seeds, ucs_tests))
+    and, for a material whose targets include c and phi, the biaxial tests and each seed's
+    own Mohr-Coulomb fit. Tests of ``ev`` are reused. Returns (rows of seed_spread.csv,
+    tests run here as (seed, test))."""
     rows, new_tests, values = [], [], {p: [] for p in SPREAD_PROPERTIES}
     for seed in SPREAD_SEEDS:
         packing = case.packing(seed)
-        if seed == case.seed:
-            seed_tests = [t for t in tests if t.loading.kind == "compression"]
-        else:
-            u = done.get(seed) or labtests.run_test(packing, cpm, case.loading())
-            seed_tests = [u]
-            if seed not in done:
-                new_tests.append((seed, u))
-            if case.calibrate_mohr_coulomb:
-                for sigma3 in case.confining_Pa:
-                    b = labtests.run_test(packing, cpm,
-                                          case.confined_loading(sigma3, u.strain_at_peak))
-                    seed_tests.append(b)
-                    new_tests.append((seed, b))
+        seed_tests = list(ev.by_seed.get(seed, ()))
+        if not seed_tests:
+            seed_tests = [labtests.run_test(packing, cpm, case.loading())]
+            new_tests.append((seed, seed_tests[0]))
+        if case.calibrate_mohr_coulomb and len(seed_tests) == 1:
+            for sigma3 in case.confining_Pa:
+                b = labtests.run_test(packing, cpm,
+                                      case.confined_loading(sigma3, seed_tests[0].strain_at_peak))
+                seed_tests.append(b)
+                new_tests.append((seed, b))
         u = seed_tests[0]
         props = {k: getattr(u, a) for k, a in UCS_PROPERTIES.items()}
         if case.calibrate_mohr_coulomb:
+            comp = [t for t in seed_tests if t.loading.kind == "compression"]
             props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(
-                [t.loading.confining_stress_Pa for t in seed_tests],
-                [t.peak_stress_Pa for t in seed_tests])
+                [t.loading.confining_stress_Pa for t in comp],
+                [t.peak_stress_Pa for t in comp])
         for prop, v in props.items():
             values[prop].append(v)
             rows.append(dict(material=case.name, property=prop, unit=PROPERTY_UNITS[prop],
@@ -510,7 +561,7 @@ def provenance(path, summary, rows=None, wall_s=None):
     write_json_atomic(path, data)
 
 
-def plot(case, tests, props):
+def plot(case, tests, props, ev: Evaluation):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -526,12 +577,17 @@ def plot(case, tests, props):
     fig.tight_layout()
     _save(fig, OUT_DIR / f"{case.name}_stress_strain.png")
     plt.close(fig)
-    comp = [t for t in tests if t.loading.kind == "compression"]
-    s3 = np.array([t.loading.confining_stress_Pa for t in comp])
-    s1 = np.array([t.peak_stress_Pa for t in comp])
     c, phi = props["cohesion"], props["friction_angle"]
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    ax.plot(s3 / 1e6, s1 / 1e6, "ko", label="DEM peaks")
+    mc_seeds = [s for s in case.mohr_coulomb_seeds if len(ev.by_seed.get(s, ())) > 1]
+    for seed in mc_seeds:
+        comp = [t for t in ev.by_seed[seed] if t.loading.kind == "compression"]
+        ax.plot([t.loading.confining_stress_Pa / 1e6 for t in comp],
+                [t.peak_stress_Pa / 1e6 for t in comp], "k.", alpha=0.5,
+                label="DEM peak, one seed" if seed == mc_seeds[0] else None)
+    s3 = np.array([t.loading.confining_stress_Pa for t in ev.by_seed[mc_seeds[0]]])
+    s1 = np.mean([[t.peak_stress_Pa for t in ev.by_seed[s]] for s in mc_seeds], axis=0)
+    ax.plot(s3 / 1e6, s1 / 1e6, "ko", label=f"DEM peak, mean of {len(mc_seeds)} seed(s)")
     xs = np.linspace(0, s3.max() * 1.1, 20)
     k = (1 + math.sin(math.radians(phi))) / (1 - math.sin(math.radians(phi)))
     ax.plot(xs / 1e6, (labtests.ucs_from_mohr_coulomb(c, phi) + k * xs) / 1e6, "b-",
@@ -581,12 +637,12 @@ def main(names):
             history, old_rows = load_history(case, resume)
             log_rows.extend(old_rows)
         search_start = start_params(case)[1]
-        cpm, props, tests, ucs_tests, packings = calibrate(case, log_rows, history)
+        cpm, ev, packings = calibrate(case, log_rows, history)
         packing = packings[0]
         calib_wall = time.time() - t0
-        props, tests, checks = report_tests(case, cpm, packings, props, tests, ucs_tests)
+        props, tests, checks, ev, tension = report_tests(case, cpm, packings, ev)
         t_spread = time.time()
-        rows, spread_tests = seed_spread(case, cpm, ucs_tests, tests)
+        rows, spread_tests = seed_spread(case, cpm, ev)
         spread_rows += rows
         spread_wall = time.time() - t_spread
         achieved = {k: v for k, v in props.items() if k in PROPERTY_UNITS and math.isfinite(v)}
@@ -615,21 +671,25 @@ def main(names):
             prop_rows.append(dict(material=name, property=prop, unit=PROPERTY_UNITS[prop],
                                   target=target, achieved=value,
                                   rel_error=value / target - 1 if math.isfinite(target) else ""))
-        seeded = ([(case.seed, t) for t in tests] + list(zip(case.seeds[1:], ucs_tests[1:]))
-                  + spread_tests)
+        seeded = ([(case.seed, t) for t in tests]
+                  + [(s, t) for s, ts in list(ev.by_seed.items())[1:] for t in ts]
+                  + list(zip(case.seeds[1:], tension[1:])) + spread_tests)
         for seed, t in seeded:
             test_rows.append(dict(material=name, test=t.loading.kind, seed=seed, **t.summary(),
                                   specimen_width_m=packing.spec.width_m,
                                   specimen_height_m=packing.spec.height_m))
         for c in checks:
             rate_rows.append(dict(material=name, **{k: v for k, v in c.items()
-                                                    if k not in ("half", "base")},
+                                                    if k != "checks"},
                                   below_2_percent=c["rel_change"] < 0.02))
+            for seed, one in zip(case.seeds, c["checks"] if c["packings"] > 1 else ()):
+                rate_rows.append(dict(material=name, seed=seed, **{
+                    k: v for k, v in one.items() if k not in ("half", "base")}))
         test_rows.append(dict(material=name, test="calibration_search_total", wall_s=calib_wall,
                               steps="", particles=packing.count))
         test_rows.append(dict(material=name, test="seed_spread_total", wall_s=spread_wall,
                               steps="", particles=packing.count))
-        plot(case, tests, props)
+        plot(case, tests, props, ev)
         print(name, "done", {k: f"{v:.4g}" for k, v in props.items()}, flush=True)
     write_csv(OUT_DIR / "materials.csv", _merge_rows(OUT_DIR / "materials.csv", prop_rows, names))
     write_csv(OUT_DIR / "tests.csv", _merge_rows(OUT_DIR / "tests.csv", test_rows, names))
@@ -641,7 +701,8 @@ def main(names):
               _merge_rows(OUT_DIR / "iterations.csv", log_rows, names))
     provenance(OUT_DIR / "provenance.json",
                {"materials": names, "tolerance": TOLERANCE, "max_iterations": MAX_ITERATIONS,
-                "steps_to_peak": STEPS_TO_PEAK, "width_particles": WIDTH_PARTICLES,
+                "steps_to_peak": STEPS_TO_PEAK,
+                "width_particles": {n: CASES[n].width_particles for n in names},
                 "confined_damping": CONFINED_DAMPING, "spread_seeds": list(SPREAD_SEEDS),
                 "peak_window": labtests.LoadingSpec().peak_window},
                wall_s=time.time() - t_all)

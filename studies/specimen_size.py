@@ -1,16 +1,25 @@
 """How big must a laboratory specimen be? UCS against specimen width (in mean particle
-diameters), three seeds each, at a fixed material.
+diameters), five packing seeds per width, at a fixed calibrated material.
 
-Set-up: uniaxial compression (``labtests``) of width x 2 width specimens, widths 10, 20,
-30, 40 mean diameters, seeds 1-3, the material ``concrete_shear`` if calibrated (else the
-calibration's starting parameters; the answer is dimensionless: CPM with fixed ratios of
-its parameters gives the same curve in units of its strength and strain at any scale).
-Output: results/calibration/specimen_size.csv (width_particles, seed, particles,
-ucs_Pa, E_Pa, steps, wall_s) and specimen_size.png; the chosen width is the smallest whose
-mean UCS is within 2% of the mean at the largest width.
+Set-up: uniaxial compression (``labtests``, the calibration's loading rate and peak
+definition) of width x 2 width specimens, widths 10, 20, 30, 40, 60 mean diameters,
+seeds 1-5, a calibrated material (default ``concrete_shear``; ``--material=NAME``).
+Output: results/calibration/specimen_size[_NAME].csv (width_particles, seed, particles,
+contacts, ucs_Pa, E_Pa, poissons_ratio, steps, wall_s), a .json summary and a .png.
 
-Run: yade-double -n -j1 -x studies/specimen_size.py [widths...]
+Read-out, per width: the mean UCS over the seeds and its standard error (std / sqrt(n)).
+Two answers are given, because one packing's UCS scatters by ~10% at 20 diameters:
+  * ``chosen_width_particles``: the smallest width whose mean UCS is within 2% of the
+    mean at the largest width (the issue's criterion);
+  * ``width_within_standard_error``: the smallest width whose mean differs from the
+    largest width's by less than their combined standard error (a difference the seeds
+    cannot resolve).
+The calibration meets its uniaxial targets on the mean of three seeds, so the seed scatter
+at the chosen width is what a calibration run has to average away.
+
+Run: yade-double -n -j1 -x studies/specimen_size.py [--material=NAME] [widths...]
 """
+import math
 import os
 import sys
 
@@ -23,55 +32,79 @@ import numpy as np  # noqa: E402
 
 from studies.calibrate import CASES, OUT_DIR, write_csv, provenance, start_params  # noqa: E402
 from yade_scripts import labtests  # noqa: E402
-
-STEPS_TO_PEAK = 15000
-"""Half the calibration's step budget, to fit 12 tests in the time: at this rate the UCS
-of a 20-wide specimen is 1.5% above its half-rate value (rate_checks.csv)."""
 from yade_scripts.specimen import generate_packing  # noqa: E402
 
-WIDTHS = [10, 20, 30, 40]
-SEEDS = [1, 2, 3]
+WIDTHS = [10, 20, 30, 40, 60]
+SEEDS = [1, 2, 3, 4, 5]
 
 
-def main(widths):
-    case = CASES["concrete_shear"]
+def size_summary(rows, widths):
+    """Mean UCS, standard error and relative difference to the largest width, and the two
+    chosen widths (module docstring)."""
+    stats = {}
+    for wp in widths:
+        v = np.array([r["ucs_Pa"] for r in rows if r["width_particles"] == wp])
+        stats[wp] = (float(v.mean()), float(v.std(ddof=1) / math.sqrt(len(v))))
+    ref, ref_se = stats[max(widths)]
+    rel = {wp: m / ref - 1 for wp, (m, _) in stats.items()}
+    within_se = [wp for wp, (m, se) in stats.items() if abs(m - ref) <= math.hypot(se, ref_se)]
+    return dict(reference_width=max(widths),
+                chosen_width_particles=min(wp for wp in widths if abs(rel[wp]) <= 0.02),
+                width_within_standard_error=min(within_se),
+                mean_ucs_Pa={str(k): m for k, (m, _) in stats.items()},
+                standard_error_ucs_Pa={str(k): se for k, (_, se) in stats.items()},
+                rel_diff_to_largest={str(k): v for k, v in rel.items()})
+
+
+def main(material, widths):
+    case = CASES[material]
     cpm, source = start_params(case)
+    suffix = "" if material == "concrete_shear" else f"_{material}"
     rows = []
     for wp in widths:
         for seed in SEEDS:
             packing = generate_packing(labtests.lab_specimen(
                 case.mean_diameter_m, case.size_ratio, width_particles=wp, seed=seed))
-            r = labtests.run_test(packing, cpm, labtests.quasi_static_loading(
-                case.expected_peak_strain(), STEPS_TO_PEAK))
+            r = labtests.run_test(packing, cpm, case.loading())
             rows.append(dict(width_particles=wp, seed=seed, particles=r.particles,
                              contacts=r.contacts, ucs_Pa=r.peak_stress_Pa,
-                             E_Pa=r.youngs_modulus_Pa, steps=r.steps, wall_s=r.wall_s))
+                             E_Pa=r.youngs_modulus_Pa, poissons_ratio=r.poissons_ratio,
+                             steps=r.steps, wall_s=r.wall_s))
             print(rows[-1], flush=True)
-    write_csv(OUT_DIR / "specimen_size.csv", rows)
-    means = {wp: np.mean([r["ucs_Pa"] for r in rows if r["width_particles"] == wp])
-             for wp in widths}
-    ref = means[max(widths)]
-    chosen = min(wp for wp in widths if abs(means[wp] / ref - 1) <= 0.02)
-    summary = dict(material_parameters_from=source, reference_width=max(widths),
-                   chosen_width_particles=chosen,
-                   mean_ucs_Pa={str(k): v for k, v in means.items()},
-                   rel_diff_to_largest={str(k): v / ref - 1 for k, v in means.items()})
-    provenance(OUT_DIR / "specimen_size.json", summary, rows)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(5, 3.5))
-    for r in rows:
-        ax.plot(r["width_particles"], r["ucs_Pa"] / 1e6, "k.", alpha=0.5)
-    ax.plot(list(means), [v / 1e6 for v in means.values()], "b-o", label="mean of 3 seeds")
-    ax.axhspan(0.98 * ref / 1e6, 1.02 * ref / 1e6, color="0.9", label="+-2% of largest")
-    ax.set_xlabel("specimen width (mean particle diameters)")
-    ax.set_ylabel("UCS (MPa)")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(OUT_DIR / "specimen_size.png.tmp.png", dpi=120)
-    os.replace(OUT_DIR / "specimen_size.png.tmp.png", OUT_DIR / "specimen_size.png")
+    summary = dict(material=material, material_parameters_from=source,
+                   steps_to_peak=case.steps_to_peak, seeds=SEEDS, **size_summary(rows, widths))
+    write_csv(OUT_DIR / f"specimen_size{suffix}.csv", rows)
+    provenance(OUT_DIR / f"specimen_size{suffix}.json", summary, rows)
+    plot(rows, summary, OUT_DIR / f"specimen_size{suffix}.png")
     print(summary)
 
 
-main([int(a) for a in sys.argv[1:]] or WIDTHS)
+def plot(rows, summary, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    widths = [int(k) for k in summary["mean_ucs_Pa"]]
+    means = np.array(list(summary["mean_ucs_Pa"].values())) / 1e6
+    se = np.array(list(summary["standard_error_ucs_Pa"].values())) / 1e6
+    ref = means[-1]
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ax.plot([r["width_particles"] for r in rows], [r["ucs_Pa"] / 1e6 for r in rows], "k.",
+            alpha=0.5, label="one packing")
+    ax.errorbar(widths, means, yerr=se, fmt="b-o", capsize=3,
+                label=f"mean of {len(SEEDS)} seeds +- standard error")
+    ax.axhspan(0.98 * ref, 1.02 * ref, color="0.9", label="+-2% of largest")
+    ax.set_xlabel("specimen width (mean particle diameters)")
+    ax.set_ylabel("UCS (MPa)")
+    ax.set_title(summary["material"])
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    tmp = path.with_name(f".{path.stem}.tmp.png")
+    fig.savefig(tmp, dpi=120)
+    os.replace(tmp, path)
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    name = next((a.split("=", 1)[1] for a in args if a.startswith("--material=")),
+                "concrete_shear")
+    main(name, [int(a) for a in args if not a.startswith("-")] or WIDTHS)

@@ -12,12 +12,13 @@ Back-analysed parameters (studies/back_analysis.py writes data/fitted/<test>.jso
 study loads them from there):
   * pull-out: interface cohesion and interface shear stiffness. Table 1 gives c = 0; in
     this 2D model an unconfined block gives the interface no normal force under an axial
-    pull, so without cohesion the bolt meets no resistance at all. The fit starts from the
-    rigid-bolt estimate c = P / (2 L * 1 m), k_s = c / u_peak.
+    pull, so without cohesion the bolt meets no resistance at all. A first fit starts
+    from the rigid-bolt estimate c = P / (2 L * 1 m), k_s = c / u_peak.
   * direct shear: interface normal stiffness and the bolt's bond shear strength. With
     Table 1's bond strengths (7e10, 1.6e9 Pa) no bond of this bolt can break (CohFrict
     bonds break on force, not on bending moment; bolt.py), so there would be no peak.
-    The fit starts from Table 1's k_n and tau = P / (2 R * 1 m).
+    A first fit starts from Table 1's k_n and tau = P / (2 R * 1 m).
+  A refit starts from the stored fit (studies/back_analysis.start_point).
 """
 from __future__ import annotations
 

@@ -349,6 +349,22 @@ def rate_check(packing, cpm, loading: LoadingSpec, base: TestResult | None = Non
                 wall_s=base.wall_s + half.wall_s, half=half, base=base)
 
 
+def mean_rate_check(packings, cpm, loading: LoadingSpec, bases=None) -> dict:
+    """``rate_check`` of the mean peak over several packings (seeds), the quantity a
+    calibration meets. One brittle packing's peak can jump by a few per cent under any
+    perturbation, the rate included, as its crack path changes; the largest change of a
+    single packing is reported beside the mean's (``max_single_packing_change``)."""
+    bases = list(bases) if bases is not None else [None] * len(packings)
+    checks = [rate_check(p, cpm, loading, base=b) for p, b in zip(packings, bases)]
+    peak = float(np.mean([c["peak_Pa"] for c in checks]))
+    half = float(np.mean([c["peak_half_rate_Pa"] for c in checks]))
+    return dict(kind=loading.kind, confining_stress_Pa=loading.confining_stress_Pa,
+                strain_per_step=loading.strain_per_step, packings=len(checks), peak_Pa=peak,
+                peak_half_rate_Pa=half, rel_change=abs(half / peak - 1),
+                max_single_packing_change=max(c["rel_change"] for c in checks),
+                wall_s=sum(c["wall_s"] for c in checks), checks=checks)
+
+
 def lab_specimen(mean_diameter_m: float, size_ratio: float, *, width_particles: float = 20,
                  aspect: float = 2.0, seed: int = 1):
     """SpecimenSpec of a laboratory specimen ``width_particles`` mean diameters wide and

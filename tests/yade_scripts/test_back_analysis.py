@@ -22,3 +22,20 @@ def test_bad_targets_are_refused():
         Target("peak", 1.0, 0.0)
     with pytest.raises(ValueError, match="two parameters"):
         broyden_fit(lambda p: (1.0,), {"a": 1.0}, (Target("x", 1.0, 0.1),), [[1.0]])
+
+
+def test_a_refit_starts_from_the_stored_fit(tmp_path, monkeypatch):
+    """studies/back_analysis.start_point: the physics estimate without a stored fit (or
+    with one of other parameters), the stored values with one."""
+    import json
+    from studies import back_analysis
+    from yade_scripts import lab_study
+    monkeypatch.setattr(lab_study, "FITTED_DIR", tmp_path)
+    monkeypatch.setattr(back_analysis, "REPO", tmp_path.parent)
+    start, source = back_analysis.start_point("pullout")
+    assert start == lab_study.starting_values("pullout") and "starting_values" in source
+    (tmp_path / "pullout.json").write_text(json.dumps({"fitted": {"other_Pa": 1.0}}))
+    assert back_analysis.start_point("pullout")[0] == lab_study.starting_values("pullout")
+    stored = {"interface_cohesion_Pa": 3.8e5, "interface_shear_stiffness_N_per_m3": 8.8e7}
+    (tmp_path / "pullout.json").write_text(json.dumps({"fitted": stored}))
+    assert back_analysis.start_point("pullout") == (stored, f"{tmp_path.name}/pullout.json")

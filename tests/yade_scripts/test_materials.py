@@ -74,10 +74,11 @@ deterministic on one thread, the margin is for YADE builds and summation order."
 
 
 def test_small_specimen_ucs_matches_stored_value(tmp_path, monkeypatch):
-    """Rerun the concrete_shear calibration's UCS test from its recorded specimen and
-    loading; the smallest calibration specimen keeps this under a minute."""
+    """Rerun the tunnel_rock calibration's UCS test (seed 1) from its recorded specimen
+    and loading: the smallest calibration specimen (828 particles; the concretes' have
+    1,870), about 20 s."""
     monkeypatch.setenv("ROCKBOLT_CACHE", str(tmp_path))
-    m = load_material("concrete_shear")
+    m = load_material("tunnel_rock")
     spec = SpecimenSpec(**m.provenance["parameters"]["specimen"])
     stored = m.provenance["parameters"]["ucs_test_for_regression"]
     loading = labtests.LoadingSpec(**stored["loading"])
@@ -120,3 +121,39 @@ def test_knobs_act_on_the_parameters_they_name():
     f = calibrate.KNOBS["friction_angle"](p, 1.2)
     assert math.tan(math.radians(f.friction_angle_deg)) == pytest.approx(
         1.2 * math.tan(math.radians(p.friction_angle_deg)))
+
+
+def test_mohr_coulomb_of_a_multi_seed_evaluation_is_fitted_to_the_mean_peaks(monkeypatch):
+    """Each seed's peaks lie on sigma_1 = A_seed + B sigma_3: the evaluation's c and phi
+    are those of the mean line (A mean, B), with UCS, E and nu averaged over the seeds,
+    and each test run once."""
+    import dataclasses as dc
+    from studies import calibrate
+    ucs = {1: 300e3, 2: 420e3, 3: 360e3}
+    slope = 3.69
+    calls = []
+
+    def fake_run_test(seed, cpm, loading):
+        calls.append((seed, loading.confining_stress_Pa))
+        return dc.make_dataclass("R", ["peak_stress_Pa", "youngs_modulus_Pa", "poissons_ratio",
+                                       "strain_at_peak", "loading", "wall_s"])(
+            ucs[seed] + slope * loading.confining_stress_Pa, 2e8 * seed, 0.2 + 0.01 * seed,
+            2e-3, loading, 1.0)
+
+    monkeypatch.setattr(calibrate.labtests, "run_test", fake_run_test)
+    case = dc.replace(calibrate.CASES["tunnel_rock"], seeds=(1, 2, 3),
+                      mohr_coulomb_on_all_seeds=True)
+    ev = calibrate.evaluate(case, None, [1, 2, 3], mohr_coulomb=True)
+    sin_phi = (slope - 1) / (slope + 1)
+    c = np.mean(list(ucs.values())) * (1 - sin_phi) / (2 * math.sqrt(1 - sin_phi ** 2))
+    assert ev.props["cohesion"] == pytest.approx(c, rel=1e-9)
+    assert ev.props["friction_angle"] == pytest.approx(math.degrees(math.asin(sin_phi)))
+    assert ev.props["youngs_modulus"] == pytest.approx(4e8)
+    assert ev.props["poissons_ratio"] == pytest.approx(0.22)
+    assert len(calls) == 9 == len(set(calls))
+    # Reusing the evaluation runs nothing more; one seed for the fit uses seed 1 only.
+    calibrate.evaluate(case, None, [1, 2, 3], mohr_coulomb=True, done=ev)
+    assert len(calls) == 9
+    one = calibrate.evaluate(dc.replace(case, mohr_coulomb_on_all_seeds=False), None,
+                             [1, 2, 3], mohr_coulomb=True)
+    assert one.props["cohesion"] == pytest.approx(c * ucs[1] / np.mean(list(ucs.values())))

@@ -86,3 +86,18 @@ def test_bonded_block_is_at_rest():
     assert np.abs(after - before).max() < 1e-9 * p.mean_diameter_m
     assert np.all(np.abs(after[:, 2]) == 0.0)
     O.reset()
+
+
+def test_specimen_size_summary_picks_widths_by_both_rules():
+    """studies/specimen_size.py: the 2% rule and the standard-error rule, on rows whose
+    mean UCS converges from below with a seed scatter of +-1 MPa."""
+    from studies.specimen_size import size_summary
+    means = {10: 30e6, 20: 38e6, 30: 39.5e6, 60: 40e6}
+    rows = [dict(width_particles=w, ucs_Pa=m + d) for w, m in means.items()
+            for d in (-1e6, 0.0, 1e6)]
+    s = size_summary(rows, list(means))
+    assert s["reference_width"] == 60
+    assert s["chosen_width_particles"] == 30          # 39.5 within 2% of 40, 38 is not
+    assert s["width_within_standard_error"] == 30     # se 0.577 MPa each: 0.816 combined
+    assert s["rel_diff_to_largest"]["10"] == pytest.approx(-0.25)
+    assert s["standard_error_ucs_Pa"]["20"] == pytest.approx(1e6 / 3 ** 0.5)
