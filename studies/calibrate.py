@@ -87,7 +87,8 @@ Outputs (produced here; ``make calibrate``)
   results/calibration/<name>_stress_strain.png, <name>_mohr_coulomb.png
   results/calibration/provenance.json
 
-Run: yade-double -n -j1 -x studies/calibrate.py [material ...]
+Run: yade-double -n -j1 -x studies/calibrate.py [--resume] [--max-iterations=N]
+     [--start-knobs=name:log_m,...] [material ...]
 """
 from __future__ import annotations
 
@@ -287,7 +288,11 @@ CASES = {
         targets={"youngs_modulus": 200e6, "poissons_ratio": 0.21, "cohesion": 100e3,
                  "friction_angle": 35.0},
         confining_Pa=(0.5 * 384e3, 1.0 * 384e3), calibrate_mohr_coulomb=True,
-        seeds=SPREAD_SEEDS, mohr_coulomb_on_all_seeds=True),
+        seeds=SPREAD_SEEDS, mohr_coulomb_on_all_seeds=True,
+        # 30 wide: its 5-seed mean UCS is 10.6% above the 20-wide one (specimen_size_
+        # tunnel_rock.csv). Uniaxial rate scaled with the width (30,000 x 30 / 20); the
+        # biaxial tests keep 30,000 (rate-checked at this width).
+        width_particles=30, steps_to_peak=45000),
 }
 
 # Knob of each target: how a multiplier m changes the CPM parameters.
@@ -424,7 +429,8 @@ def calibrate(case: Case, log_rows: list, history=()):
     xs = [np.asarray(h[0], float) for h in history]
     ys = [np.asarray(h[1], float) for h in history]
     best = None
-    x = _next_point(xs, ys, jac0, target) if xs else np.zeros(len(names))
+    x = (_next_point(xs, ys, jac0, target) if xs else
+         np.array([START_LOG_KNOBS.get(n, 0.0) for n in names]))
     last = MAX_ITERATIONS
     if len(xs) >= MAX_ITERATIONS:
         # A resumed search with no iteration left: evaluate its best point once more,
@@ -622,6 +628,10 @@ def _merge_rows(path, rows, names):
 
 
 RESUME = False
+START_LOG_KNOBS = {}
+"""``--start-knobs=name:log_m,...``: the first point of a new search, in log multipliers of
+the stored calibration (e.g. a strength measured at another specimen width carried over:
+every CPM strength scales with the strength knob, the elastic constants do not)."""
 
 
 def main(names):
@@ -636,7 +646,8 @@ def main(names):
         if RESUME and resume.exists():
             history, old_rows = load_history(case, resume)
             log_rows.extend(old_rows)
-        search_start = start_params(case)[1]
+        search_start = start_params(case)[1] + (f" with log knobs {START_LOG_KNOBS}"
+                                                 if START_LOG_KNOBS else "")
         cpm, ev, packings = calibrate(case, log_rows, history)
         packing = packings[0]
         calib_wall = time.time() - t0
@@ -710,6 +721,10 @@ def main(names):
 
 if __name__ == "__main__":
     RESUME = "--resume" in sys.argv
+    for arg in sys.argv:
+        if arg.startswith("--start-knobs="):
+            START_LOG_KNOBS = {k: float(v) for k, v in (
+                item.split(":") for item in arg.split("=", 1)[1].split(","))}
     for arg in sys.argv:
         if arg.startswith("--max-iterations="):
             MAX_ITERATIONS = int(arg.split("=", 1)[1])

@@ -47,19 +47,7 @@ def test_calibrated_file_loads_with_every_target_achieved(name):
     assert all(math.isfinite(v) for v in m.achieved.values())
 
 
-KNOWN_MISSES = {
-    "tunnel_rock": "cohesion 92.9 kPa, -7.1% of 100 kPa on seed 1 (results/calibration/"
-                   "materials.csv): the search of the 2026-12-13 round did not bring it "
-                   "within 5% with the window-averaged peak and damping 0.7 of the biaxial "
-                   "tests; E, nu and phi are within 5%",
-}
-"""Targets a stored calibration is known to miss, stated in results/calibration/README.md;
-strict: the test fails once the miss is fixed, so the entry must then be removed."""
-
-
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=KNOWN_MISSES[n]))
-    if n in KNOWN_MISSES else n for n in EXPECTED])
+@pytest.mark.parametrize("name", EXPECTED)
 def test_calibrated_file_loads_and_meets_targets_within_5_percent(name):
     m = load_material(name)
     assert m.name == name and m.mean_diameter_m > 0
@@ -74,11 +62,15 @@ deterministic on one thread, the margin is for YADE builds and summation order."
 
 
 def test_small_specimen_ucs_matches_stored_value(tmp_path, monkeypatch):
-    """Rerun the tunnel_rock calibration's UCS test (seed 1) from its recorded specimen
-    and loading: the smallest calibration specimen (828 particles; the concretes' have
-    1,870), about 20 s."""
+    """Rerun a calibration's UCS test (seed 1) from its recorded specimen and loading:
+    the material whose stored test is the cheapest (particles x steps; about 40 s)."""
     monkeypatch.setenv("ROCKBOLT_CACHE", str(tmp_path))
-    m = load_material("tunnel_rock")
+
+    def cost(name):
+        t = load_material(name).provenance["parameters"]["ucs_test_for_regression"]
+        return t["particles"] * t["steps"]
+
+    m = load_material(min(EXPECTED, key=cost))
     spec = SpecimenSpec(**m.provenance["parameters"]["specimen"])
     stored = m.provenance["parameters"]["ucs_test_for_regression"]
     loading = labtests.LoadingSpec(**stored["loading"])
