@@ -74,7 +74,8 @@ Known limits (see results/calibration/*.csv for the numbers)
     seed's by several to 18 per cent (seed_spread.csv). Every material is calibrated on
     the mean of three seeds.
   * The rock's strength envelope is curved over 0-384 kPa: the Mohr-Coulomb line that
-    meets c and phi passes above the measured UCS (materials.csv, row ucs).
+    meets c and phi passes above the measured mean UCS (362 kPa against 384 kPa,
+    materials.csv, row ucs).
 
 Outputs (produced here; ``make calibrate``)
   data/materials/<name>.json           calibrated parameters, loaded by every study
