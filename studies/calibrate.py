@@ -16,10 +16,9 @@ Set-up
                       particles in 200 x 192 m; mean radius near 1 m, see the brief).
   Concrete moduli: ACI 318-19 sec. 19.2.2.1(b), normalweight concrete,
     E_c = 4700 sqrt(f'c) MPa with f'c the UCS: 28.97 GPa (38 MPa), 29.73 GPa (40 MPa).
-  Specimens: ``labtests.lab_specimen``, twice as high as wide: the concretes 30 mean
-    diameters wide (1,870 particles), the rock 20 (828): ``studies/specimen_size.py``
-    measures, over five seeds, the width beyond which the mean UCS changes by less than
-    2%. Packing seeds: every target is met
+  Specimens: ``labtests.lab_specimen``, twice as high as wide, 30 mean diameters wide
+    (1,870 particles) for every material: ``studies/specimen_size.py`` measures, over five
+    seeds, the width beyond which the mean UCS changes by less than 2%. Packing seeds: every target is met
     by the mean over seeds 1-3 (``Case.seeds``): at this size the UCS of one packing
     differs from another's by up to 18% (the rock's nu by 0.12), so a one-seed
     calibration would calibrate that packing. tunnel_rock's c and phi come from the
@@ -139,7 +138,8 @@ RIDGE = 0.01
 """Weight of the prior Jacobian: about that of one extra evaluation 0.1 away in log knob."""
 MAX_LOG_STEP = 0.5
 WIDTH_PARTICLES = 20
-"""Specimen width (mean diameters) of the rock's calibration (height twice the width)."""
+"""Default specimen width of a Case (mean diameters; height twice the width). Every
+material of CASES overrides it with 30 (the specimen-size studies)."""
 CONCRETE_WIDTH_PARTICLES = 30
 """The concretes' specimen width: the smallest whose mean UCS over five seeds is within 2%
 of that at 60 diameters (-0.3%; 20 diameters: -8.0%; results/calibration/
