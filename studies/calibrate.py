@@ -18,10 +18,10 @@ Set-up
     E_c = 4700 sqrt(f'c) MPa with f'c the UCS: 28.97 GPa (38 MPa), 29.73 GPa (40 MPa).
   Specimens: ``labtests.lab_specimen``, twice as high as wide, 30 mean diameters wide
     (1,870 particles) for every material: ``studies/specimen_size.py`` measures, over five
-    seeds, the width beyond which the mean UCS changes by less than 2%. Packing seeds: every target is met
-    by the mean over seeds 1-3 (``Case.seeds``): at this size the UCS of one packing
-    differs from another's by up to 18% (the rock's nu by 0.12), so a one-seed
-    calibration would calibrate that packing. tunnel_rock's c and phi come from the
+    seeds, the width beyond which the mean UCS changes by less than 2%. Packing seeds:
+    every target is met by the mean over seeds 1-3 (``Case.seeds``): at this size the
+    UCS of one packing still differs from another's by up to 11% (the rock's nu by 24%;
+    seed_spread.csv), so a one-seed calibration would calibrate that packing. tunnel_rock's c and phi come from the
     Mohr-Coulomb fit through the mean peak of the three seeds at each confining stress
     (``Case.mohr_coulomb_on_all_seeds``); the concretes' c and phi (reported, not
     targets) from seed 1. The spread over seeds 1-3 is written to seed_spread.csv.
@@ -69,9 +69,9 @@ spread (seed_spread.csv); cost
 of every test (particles, contacts, steps, wall time).
 
 Known limits (see results/calibration/*.csv for the numbers)
-  * One packing of 828 particles is not the material: its UCS differs from another
-    seed's by several to 18 per cent (seed_spread.csv). Every material is calibrated on
-    the mean of three seeds.
+  * One packing of 1,870 particles is not the material: its UCS differs from another
+    seed's by 7-11 per cent (seed_spread.csv). Every material is calibrated on the mean
+    of three seeds.
   * The rock's strength envelope is curved over 0-384 kPa: the Mohr-Coulomb line that
     meets c and phi passes above the measured mean UCS (362 kPa against 384 kPa,
     materials.csv, row ucs).
@@ -125,11 +125,23 @@ BIAXIAL_STRAIN_WINDOW = 4.0
 """A biaxial test's strength is its peak up to this many times the UCS test's peak strain:
 confined rock with a high contact friction hardens slowly and its stress rises and drops
 (stick-slip) at large strain, where a peak would measure the end of the test."""
-CONCRETE_STEPS_TO_PEAK = 22500
+WIDTH_PARTICLES = 30
+"""Specimen width of every calibration (mean diameters; height twice the width): the
+smallest whose mean UCS over five seeds is within 2% of the widest tested
+(``studies/specimen_size.py``): concrete_shear -0.3% of 60 diameters (20: -8.0%),
+tunnel_rock +1.6% of 40 (20: -4.2%; seeds 1-3 alone: 20 -> 30 +10.4%)."""
+
+
+def steps_for_width(steps_to_peak: int, from_width: float, to_width: float) -> int:
+    """A step budget measured at one specimen width carried to another: a stress wave
+    needs proportionally more steps to cross a wider specimen."""
+    return round(steps_to_peak * to_width / from_width)
+
+
+CONCRETE_STEPS_TO_PEAK = steps_for_width(15000, 20, WIDTH_PARTICLES)
 """The concretes' uniaxial tests (tension: ``TENSION_RATE_FACTOR`` times slower). 15,000
 steps kept 20-wide specimens rate-independent to 0.8-1.1%, but left 30-wide ones at
-1.6-1.9% (seed 1): a stress wave needs more steps to cross a wider specimen, so the budget
-scales with the width, 15,000 x 30 / 20. Their biaxial tests run slower
+1.6-1.9% (seed 1), hence 22,500 at 30 wide. Their biaxial tests run slower
 (``Case.confined_steps_to_peak``):
 concrete_shear at STEPS_TO_PEAK, concrete_pullout at twice it. Halving the rate moved the
 biaxial peaks (damping 0.7) by 3.6% and 4.1% at 15,000 steps, 0.36% and 2.2% at 30,000,
@@ -137,13 +149,6 @@ concrete_pullout's by 0.27% at 60,000."""
 RIDGE = 0.01
 """Weight of the prior Jacobian: about that of one extra evaluation 0.1 away in log knob."""
 MAX_LOG_STEP = 0.5
-WIDTH_PARTICLES = 20
-"""Default specimen width of a Case (mean diameters; height twice the width). Every
-material of CASES overrides it with 30 (the specimen-size studies)."""
-CONCRETE_WIDTH_PARTICLES = 30
-"""The concretes' specimen width: the smallest whose mean UCS over five seeds is within 2%
-of that at 60 diameters (-0.3%; 20 diameters: -8.0%; results/calibration/
-specimen_size.csv, ``studies/specimen_size.py``)."""
 CONFINED_DAMPING = 0.7
 """NewtonIntegrator local damping of the biaxial tests (PFC's default 0.7; the uniaxial and
 tension tests keep LoadingSpec's 0.4). A biaxial test goes on to 4 times the UCS peak
@@ -266,7 +271,6 @@ CASES = {
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 38e6, 0.25 * 38e6),
         steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS,
-        width_particles=CONCRETE_WIDTH_PARTICLES,
         # At 30,000 its 3.8 MPa biaxial peak moved by 2.23% when the rate was halved.
         confined_steps_to_peak=2 * STEPS_TO_PEAK),
     "concrete_shear": Case(
@@ -278,8 +282,7 @@ CASES = {
         targets={"ucs": 40e6, "youngs_modulus": aci_318_modulus_Pa(40e6),
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 40e6, 0.25 * 40e6),
-        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS,
-        width_particles=CONCRETE_WIDTH_PARTICLES),
+        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS),
     "tunnel_rock": Case(
         "tunnel_rock", "sandstone of the tunnel (design report: E, nu, c, phi)",
         mean_diameter_m=1.9, size_ratio=1.66,
@@ -290,10 +293,9 @@ CASES = {
                  "friction_angle": 35.0},
         confining_Pa=(0.5 * 384e3, 1.0 * 384e3), calibrate_mohr_coulomb=True,
         seeds=SPREAD_SEEDS, mohr_coulomb_on_all_seeds=True,
-        # 30 wide: its 5-seed mean UCS is 10.6% above the 20-wide one (specimen_size_
-        # tunnel_rock.csv). Uniaxial rate scaled with the width (30,000 x 30 / 20); the
-        # biaxial tests keep 30,000 (rate-checked at this width).
-        width_particles=30, steps_to_peak=45000),
+        # Uniaxial budget measured at 20 wide, carried to 30 (45,000); the biaxial tests
+        # keep STEPS_TO_PEAK (rate-checked at this width).
+        steps_to_peak=steps_for_width(STEPS_TO_PEAK, 20, WIDTH_PARTICLES)),
 }
 
 # Knob of each target: how a multiplier m changes the CPM parameters.
@@ -358,6 +360,8 @@ class Evaluation:
     run for them, per packing seed (first the UCS test, then the biaxial tests)."""
     props: dict
     by_seed: dict
+    mean_peaks: tuple = ()
+    """(sigma_3, mean sigma_1) pairs (Pa) the Mohr-Coulomb fit went through, if any."""
 
     @property
     def tests(self):
@@ -395,6 +399,7 @@ def evaluate(case: Case, cpm: CpmParams, packings, *, mohr_coulomb: bool,
         sigma1 = [float(np.mean([by_seed[s][i].peak_stress_Pa for s in mc_seeds]))
                   for i in range(len(sigma3))]
         props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(sigma3, sigma1)
+        return Evaluation(props, by_seed, tuple(zip(sigma3, sigma1)))
     return Evaluation(props, by_seed)
 
 
@@ -592,8 +597,7 @@ def plot(case, tests, props, ev: Evaluation):
         ax.plot([t.loading.confining_stress_Pa / 1e6 for t in comp],
                 [t.peak_stress_Pa / 1e6 for t in comp], "k.", alpha=0.5,
                 label="DEM peak, one seed" if seed == mc_seeds[0] else None)
-    s3 = np.array([t.loading.confining_stress_Pa for t in ev.by_seed[mc_seeds[0]]])
-    s1 = np.mean([[t.peak_stress_Pa for t in ev.by_seed[s]] for s in mc_seeds], axis=0)
+    s3, s1 = np.array(ev.mean_peaks).T
     ax.plot(s3 / 1e6, s1 / 1e6, "ko", label=f"DEM peak, mean of {len(mc_seeds)} seed(s)")
     xs = np.linspace(0, s3.max() * 1.1, 20)
     k = (1 + math.sin(math.radians(phi))) / (1 - math.sin(math.radians(phi)))

@@ -4,7 +4,7 @@ diameters), five packing seeds per width, at a fixed calibrated material.
 Set-up: uniaxial compression (``labtests``, the calibration's peak definition) of width x
 2 width specimens, widths 10, 20, 30, 40, 60 mean diameters, seeds 1-5, a calibrated
 material (default ``concrete_shear``; ``--material=NAME``). Loading rate: the
-calibration's steps to peak scaled with the width (``steps_to_peak``), because a stress
+calibration's steps to peak scaled with the width (``calibrate.steps_for_width``), because a stress
 wave needs proportionally more steps to cross a wider specimen. ``--fixed-rate`` keeps the
 calibration's budget at every width (how the first concrete_shear study was run).
 Output: results/calibration/specimen_size[_NAME].csv (width_particles, seed, particles,
@@ -34,18 +34,14 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(_HERE)))
 
 import numpy as np  # noqa: E402
 
-from studies.calibrate import CASES, OUT_DIR, write_csv, provenance, start_params  # noqa: E402
+from studies.calibrate import (CASES, OUT_DIR, provenance, start_params,  # noqa: E402
+                               steps_for_width, write_csv)
 from yade_scripts import labtests  # noqa: E402
 from yade_scripts.specimen import generate_packing  # noqa: E402
 
 WIDTHS = [10, 20, 30, 40, 60]
 SEEDS = [1, 2, 3, 4, 5]
 FIXED_RATE = False
-
-
-def steps_to_peak(case, width_particles):
-    """The calibration's step budget at its own width, in proportion to the width."""
-    return round(case.steps_to_peak * width_particles / case.width_particles)
 
 
 def size_summary(rows, widths):
@@ -75,7 +71,8 @@ def main(material, widths):
         for seed in SEEDS:
             packing = generate_packing(labtests.lab_specimen(
                 case.mean_diameter_m, case.size_ratio, width_particles=wp, seed=seed))
-            steps = case.steps_to_peak if FIXED_RATE else steps_to_peak(case, wp)
+            steps = (case.steps_to_peak if FIXED_RATE else
+                     steps_for_width(case.steps_to_peak, case.width_particles, wp))
             r = labtests.run_test(packing, cpm, labtests.quasi_static_loading(
                 case.expected_peak_strain(), steps))
             rows.append(dict(width_particles=wp, seed=seed, steps_to_peak=steps,

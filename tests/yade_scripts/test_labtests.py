@@ -100,3 +100,25 @@ def test_quasi_static_peak_ignores_a_one_record_transient():
         labtests.quasi_static_peak(eps, sig, -1.0)
     with pytest.raises(ValueError, match="peak_window"):
         LoadingSpec(peak_window=0.7)
+
+
+def test_mean_rate_check_reports_the_mean_and_the_worst_packing(monkeypatch):
+    """Two packings whose peaks move by -4% and +1% at half the rate: the mean moves by
+    1.5%, the worst single packing by 4%; given bases are not rerun."""
+    calls = []
+    change = {"a": -0.04, "b": 0.01}
+
+    def fake_run_test(packing, cpm, loading):
+        calls.append(packing)
+        half = loading.strain_per_step < 1e-6
+        peak = 1e6 * (1 + (change[packing] if half else 0.0))
+        return type("R", (), dict(peak_stress_Pa=peak, wall_s=1.0))()
+
+    monkeypatch.setattr(labtests, "run_test", fake_run_test)
+    loading = LoadingSpec(strain_per_step=1.5e-6)
+    c = labtests.mean_rate_check(["a", "b"], None, loading)
+    assert c["rel_change"] == pytest.approx(0.015)
+    assert c["max_single_packing_change"] == pytest.approx(0.04)
+    assert c["packings"] == 2 and len(calls) == 4
+    labtests.mean_rate_check(["a"], None, loading, bases=[fake_run_test("a", None, loading)])
+    assert len(calls) == 6  # one base made here, one half-rate run

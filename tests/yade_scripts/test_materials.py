@@ -40,20 +40,13 @@ def test_round_trip_and_unknown_property(tmp_path):
 
 
 @pytest.mark.parametrize("name", EXPECTED)
-def test_calibrated_file_loads_with_every_target_achieved(name):
-    m = load_material(name)
-    assert m.name == name and m.mean_diameter_m > 0
-    assert set(m.targets) <= set(m.achieved)
-    assert all(math.isfinite(v) for v in m.achieved.values())
-
-
-@pytest.mark.parametrize("name", EXPECTED)
 def test_calibrated_file_loads_and_meets_targets_within_5_percent(name):
     m = load_material(name)
     assert m.name == name and m.mean_diameter_m > 0
     for prop, target in m.targets.items():
         assert prop in m.achieved, f"{name}: no achieved {prop}"
         assert abs(m.achieved[prop] / target - 1) < 0.05, (name, prop, m.achieved[prop], target)
+    assert all(math.isfinite(v) for v in m.achieved.values())
 
 
 UCS_TOLERANCE = 0.03
@@ -143,6 +136,7 @@ def test_mohr_coulomb_of_a_multi_seed_evaluation_is_fitted_to_the_mean_peaks(mon
     assert ev.props["youngs_modulus"] == pytest.approx(4e8)
     assert ev.props["poissons_ratio"] == pytest.approx(0.22)
     assert len(calls) == 9 == len(set(calls))
+    assert ev.mean_peaks[0] == pytest.approx((0.0, np.mean(list(ucs.values()))))
     # Reusing the evaluation runs nothing more; one seed for the fit uses seed 1 only.
     calibrate.evaluate(case, None, [1, 2, 3], mohr_coulomb=True, done=ev)
     assert len(calls) == 9
