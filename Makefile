@@ -50,10 +50,10 @@ demo: engines
 	$(YADE) -n -x studies/demo.py
 
 interface: engines
-	$(YADE) -n -x studies/interface_invariance.py
+	$(YADE) -n -x studies/bolts/interface_invariance.py
 
 bench: engines
-	$(YADE) -n -j1 -x studies/bench_coupling.py
+	$(YADE) -n -j1 -x studies/bolts/bench_coupling.py
 
 clean:
 	rm -rf build $(PIM_MODULE) yade_scripts/_pim*.so

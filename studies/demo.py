@@ -26,14 +26,14 @@ sys.path.insert(0, os.getcwd())  # yade -x: the package is found from the reposi
 
 import numpy as np  # noqa: E402
 
-from yade_scripts.bolt import BoltBodyParameters  # noqa: E402
-from yade_scripts.bolted_block import BoltedBlock, build_bolted_block  # noqa: E402
-from yade_scripts.conventions import force_per_unit_thickness  # noqa: E402
-from yade_scripts.guards import EnergyWatch  # noqa: E402
-from yade_scripts.interface import InterfaceParameters  # noqa: E402
-from yade_scripts.provenance import (REPO, provenance, write_atomic,  # noqa: E402
-                                     write_json_atomic)
-from yade_scripts.runners import run_until  # noqa: E402
+from yade_scripts.bolts.body import BoltBodyParameters  # noqa: E402
+from yade_scripts.bolts.bolted_block import BoltedBlock, build_bolted_block  # noqa: E402
+from yade_scripts.common.conventions import force_per_unit_thickness  # noqa: E402
+from yade_scripts.common.guards import EnergyWatch  # noqa: E402
+from yade_scripts.bolts.interface import InterfaceParameters  # noqa: E402
+from yade_scripts.common.atomic_write import save_figure, write_json, write_text  # noqa: E402
+from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
+from yade_scripts.common.runners import run_until  # noqa: E402
 
 PRESET = dict(width_m=8.0, height_m=4.0, mean_diameter_m=0.4, seed=1,
               embedded_depth_m=2.5, head_above_surface_m=0.6, bolt_diameter_m=0.3,
@@ -94,9 +94,9 @@ def main():
                "python_seconds_per_step": pim.python_seconds_per_step(),
                "wall_s": time.time() - started}
     header = "iter,time_s,head_displacement_m,interface_resistance_N,head_bond_force_N\n"
-    write_atomic(OUT / "pullout_demo.csv",
+    write_text(OUT / "pullout_demo.csv",
                  header + "\n".join(",".join(f"{v:.6g}" for v in r) for r in rows) + "\n")
-    write_json_atomic(OUT / "pullout_demo.json",
+    write_json(OUT / "pullout_demo.json",
                       {"summary": summary, **provenance(PRESET, seed=p["seed"],
                                                         wall_time_s=summary["wall_s"])})
     plot(data, summary)
@@ -115,9 +115,7 @@ def plot(data, summary):
            title=f"demo pull-out: {summary['particles']} particles")
     ax.legend()
     fig.tight_layout()
-    tmp = OUT / ".pullout_demo.tmp.png"
-    fig.savefig(tmp, dpi=120)
-    tmp.replace(OUT / "pullout_demo.png")
+    save_figure(fig, OUT / "pullout_demo.png")
 
 
 if __name__ == "__main__":

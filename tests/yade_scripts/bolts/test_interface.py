@@ -1,0 +1,36 @@
+"""Interface parameters: units, validation, paper tables."""
+import math
+
+import pytest
+
+from yade_scripts.bolts.interface import Corrections, InterfaceParameters
+
+
+@pytest.mark.parametrize("field, value, unit", [
+    ("normal_stiffness_N_per_m3", 0.0, "N/m\\^3"),
+    ("normal_stiffness_N_per_m3", -1e8, "N/m\\^3"),
+    ("shear_stiffness_N_per_m3", math.nan, "N/m\\^3"),
+    ("friction_coefficient", -0.2, "\\(-\\)"),
+    ("cohesion_Pa", -1.0, "Pa"),
+    ("cohesion_Pa", math.inf, "Pa"),
+])
+def test_bad_interface_parameters_name_parameter_and_unit(field, value, unit):
+    good = dict(normal_stiffness_N_per_m3=2e8, shear_stiffness_N_per_m3=9e7,
+                friction_coefficient=0.83, cohesion_Pa=0.0)
+    good[field] = value
+    with pytest.raises(ValueError, match=f"{field}.*{unit}"):
+        InterfaceParameters(**good)
+
+
+def test_paper_tables_load_with_their_units():
+    pull = InterfaceParameters.paper_lab("pullout")
+    assert pull.normal_stiffness_N_per_m3 == pytest.approx(9.34e9)
+    assert InterfaceParameters.paper_tunnel().shear_stiffness_N_per_m3 == pytest.approx(9e7)
+
+
+def test_corrections_switch_off_one_by_one():
+    assert Corrections().label == "all"
+    assert Corrections.none().label == "none"
+    one = Corrections(surplus_force_recapture=False)
+    engine = one.to_engine()
+    assert engine.area_equalization and not engine.surplus_force_recapture

@@ -1,0 +1,41 @@
+"""The back-analysis search on a model whose answer is known."""
+import pytest
+
+from yade_scripts.lab.back_analysis import Target, broyden_fit
+
+
+def test_broyden_fit_finds_the_parameters_of_a_power_law_model():
+    # peak = 2 c^1.1 k^0.1, displacement = c / k^0.8: the guess J ignores the cross terms.
+    def run(p):
+        c, k = p["c"], p["k"]
+        return 2.0 * c ** 1.1 * k ** 0.1, c / k ** 0.8
+    targets = (Target("peak", 50.0, 0.01), Target("disp", 0.2, 0.01))
+    log = []
+    params, out, ok = broyden_fit(run, {"c": 10.0, "k": 10.0}, targets,
+                                  [[1.0, 0.0], [1.0, -1.0]], max_runs=10, log=log)
+    assert ok and len(log) <= 10
+    assert out[0] == pytest.approx(50.0, rel=0.01) and out[1] == pytest.approx(0.2, rel=0.01)
+
+
+def test_bad_targets_are_refused():
+    with pytest.raises(ValueError, match="tolerance"):
+        Target("peak", 1.0, 0.0)
+    with pytest.raises(ValueError, match="two parameters"):
+        broyden_fit(lambda p: (1.0,), {"a": 1.0}, (Target("x", 1.0, 0.1),), [[1.0]])
+
+
+def test_a_refit_starts_from_the_stored_fit(tmp_path, monkeypatch):
+    """studies/back_analysis.start_point: the physics estimate without a stored fit (or
+    with one of other parameters), the stored values with one."""
+    import json
+    from studies.lab import back_analysis
+    from yade_scripts.lab import cases as lab_study
+    monkeypatch.setattr(lab_study, "FITTED_DIR", tmp_path)
+    monkeypatch.setattr(back_analysis, "REPO", tmp_path.parent)
+    start, source = back_analysis.start_point("pullout")
+    assert start == lab_study.starting_values("pullout") and "starting_values" in source
+    (tmp_path / "pullout.json").write_text(json.dumps({"fitted": {"other_Pa": 1.0}}))
+    assert back_analysis.start_point("pullout")[0] == lab_study.starting_values("pullout")
+    stored = {"interface_cohesion_Pa": 3.8e5, "interface_shear_stiffness_N_per_m3": 8.8e7}
+    (tmp_path / "pullout.json").write_text(json.dumps({"fitted": stored}))
+    assert back_analysis.start_point("pullout") == (stored, f"{tmp_path.name}/pullout.json")

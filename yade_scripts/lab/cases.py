@@ -1,0 +1,197 @@
+"""The laboratory validation cases (pull-out, direct shear): base cases, named parameter
+changes, the back-analysed values, and how a run is stored.
+
+Study settings (shown quasi-static by studies/lab/pullout.py and studies/lab/shear.py, which
+repeat the base case at half the rate and, for the pull-out, half the mass scaling):
+  * pull-out: bolt pulled at 0.5 m/s; bolt ball density x12 (the stiff Table 1 bolt would
+    otherwise set a time step 3.3x below the concrete's); brittle interface cohesion;
+  * direct shear: box moved at 0.5 m/s; no mass scaling (the bolt's step is the
+    concrete's).
+
+Back-analysed parameters (studies/lab/back_analysis.py writes data/fitted/<test>.json; every
+study loads them from there):
+  * pull-out: interface cohesion and interface shear stiffness. Table 1 gives c = 0; in
+    this 2D model an unconfined block gives the interface no normal force under an axial
+    pull, so without cohesion the bolt meets no resistance at all. A first fit starts
+    from the rigid-bolt estimate c = P / (2 L * 1 m), k_s = c / u_peak.
+  * direct shear: interface normal stiffness and the bolt's bond shear strength. With
+    Table 1's bond strengths (7e10, 1.6e9 Pa) no bond of this bolt can break (CohFrict
+    bonds break on force, not on bending moment; bolt.py), so there would be no peak.
+    A first fit starts from Table 1's k_n and tau = P / (2 R * 1 m).
+  A refit starts from the stored fit (studies/back_analysis.start_point).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+
+from .direct_shear import DirectShearTest, run_direct_shear
+from ..bolts.interface import InterfaceParameters
+from ..common.paper_data import DATA_DIR as PAPER_DIR
+from ..common.atomic_write import write_json, write_text
+from ..common.provenance import REPO, provenance
+from .pullout import PullOutTest, run_pullout
+
+TESTS = ("pullout", "shear")
+FITTED_DIR = REPO / "data" / "fitted"
+
+PULLOUT_SETTINGS = dict(pull_velocity_m_per_s=0.5, bolt_density_scale=12.0)
+SHEAR_SETTINGS = dict(shear_velocity_m_per_s=0.5, bolt_density_scale=1.0)
+
+FITTED_PARAMETERS = {
+    "pullout": ("interface_cohesion_Pa", "interface_shear_stiffness_N_per_m3"),
+    "shear": ("interface_normal_stiffness_N_per_m3", "bond_shear_strength_Pa"),
+}
+
+# name -> (unit, which dataclass field it sets)
+PARAMETERS = {
+    "interface_friction_coefficient": ("-", ("interface", "friction_coefficient")),
+    "interface_cohesion_Pa": ("Pa", ("interface", "cohesion_Pa")),
+    "interface_normal_stiffness_N_per_m3": ("N/m^3", ("interface", "normal_stiffness_N_per_m3")),
+    "interface_shear_stiffness_N_per_m3": ("N/m^3", ("interface", "shear_stiffness_N_per_m3")),
+    "bond_normal_strength_Pa": ("Pa", ("body", "bond_normal_strength_Pa")),
+    "bond_shear_strength_Pa": ("Pa", ("body", "bond_shear_strength_Pa")),
+    "bond_normal_stiffness_N_per_m3": ("N/m^3", ("body", "bond_normal_stiffness_N_per_m3")),
+    "bond_shear_stiffness_N_per_m3": ("N/m^3", ("body", "bond_shear_stiffness_N_per_m3")),
+    "confining_stress_Pa": ("Pa", ("test", "confining_stress_Pa")),
+    "velocity_m_per_s": ("m/s", ("test", None)),
+    "bolt_density_scale": ("-", ("test", "bolt_density_scale")),
+    "mean_diameter_m": ("m", ("test", "mean_diameter_m")),
+}
+
+
+def lab_targets(test: str) -> tuple:
+    """(peak load kN per m, displacement at peak mm) of the lab test (lab_targets.csv)."""
+    import csv
+    with (PAPER_DIR / "lab_targets.csv").open(newline="") as f:
+        rows = {(r["test"], r["quantity"]): r["value"] for r in csv.DictReader(f)}
+    return float(rows[(test, "peak_load")]), float(rows[(test, "displacement_at_peak")])
+
+
+def _require_test(test: str):
+    if test not in TESTS:
+        raise ValueError(f"test must be one of {TESTS}, got {test!r}")
+
+
+def starting_values(test: str) -> dict:
+    """Where the back analysis starts (see the module docstring)."""
+    _require_test(test)
+    peak_kN, disp_mm = lab_targets(test)
+    if test == "pullout":
+        c = peak_kN * 1e3 / (2.0 * 0.200 * 1.0)
+        return {"interface_cohesion_Pa": c,
+                "interface_shear_stiffness_N_per_m3": c / (disp_mm * 1e-3)}
+    return {"interface_normal_stiffness_N_per_m3":
+            InterfaceParameters.paper_lab("shear").normal_stiffness_N_per_m3,
+            "bond_shear_strength_Pa": peak_kN * 1e3 / (0.008 * 1.0)}
+
+
+def table1_case(test: str):
+    """Table 1 parameters with this package's study settings, before any fit."""
+    _require_test(test)
+    if test == "pullout":
+        interface = dataclasses.replace(InterfaceParameters.paper_lab("pullout"),
+                                        cohesion_breaks_on_slip=True)
+        return PullOutTest(interface=interface, **PULLOUT_SETTINGS)
+    return DirectShearTest(**SHEAR_SETTINGS)
+
+
+def fitted_path(test: str):
+    return FITTED_DIR / f"{test}.json"
+
+
+def load_fitted(test: str) -> dict:
+    """The back-analysed values {name: value} (data/fitted/<test>.json)."""
+    path = fitted_path(test)
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is missing: run `make back-analysis` (or "
+                                f"studies/lab/back_analysis.py {test}) first")
+    return json.loads(path.read_text())["fitted"]
+
+
+def base_case(test: str, fitted: dict | None = None):
+    """The fitted base case of a test: Table 1 with the back-analysed values."""
+    values = load_fitted(test) if fitted is None else fitted
+    case = table1_case(test)
+    for name, value in values.items():
+        case = with_parameter(case, name, value)
+    return case
+
+
+def with_parameter(case, name: str, value: float):
+    """A copy of the case with one named parameter (PARAMETERS) set to value (its unit)."""
+    if name not in PARAMETERS:
+        raise ValueError(f"unknown parameter {name!r}; known: {sorted(PARAMETERS)}")
+    unit, (where, attr) = PARAMETERS[name]
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite ({unit}), got {value}")
+    if where == "interface":
+        return case.replace(interface=dataclasses.replace(case.interface, **{attr: value}))
+    if where == "body":
+        return case.replace(body=dataclasses.replace(case.body, **{attr: value}))
+    if name == "velocity_m_per_s":
+        attr = ("pull_velocity_m_per_s" if isinstance(case, PullOutTest)
+                else "shear_velocity_m_per_s")
+    if not hasattr(case, attr):
+        raise ValueError(f"{name} does not apply to a {type(case).__name__}")
+    return case.replace(**{attr: value})
+
+
+def run(case):
+    """Run a PullOutTest or DirectShearTest."""
+    return run_pullout(case) if isinstance(case, PullOutTest) else run_direct_shear(case)
+
+
+def load_curve(result) -> tuple:
+    """(displacement mm, load kN per metre of thickness) of a result."""
+    c = result.curve
+    load = c["pull_N"] if "pull_N" in c else c["shear_N"]
+    return c["displacement_m"] * 1e3, load / result.slab_thickness_m / 1e3
+
+
+def measured(result) -> tuple:
+    """(peak kN per m, displacement at peak mm): what the targets are compared with."""
+    return result.peak_per_unit_thickness_N / 1e3, result.displacement_at_peak_m * 1e3
+
+
+def summary_row(case_name: str, result) -> dict:
+    peak, disp = measured(result)
+    return {"case": case_name, "peak_kN": peak, "disp_at_peak_mm": disp,
+            "failure_mode": result.failure_mode, "particles": result.particles,
+            "steps": result.steps, "wall_s": result.wall_s}
+
+
+def case_parameters(case) -> dict:
+    d = dataclasses.asdict(case)
+    return json.loads(json.dumps(d, default=str))
+
+
+def save_run(directory, name: str, case, result, extra: dict | None = None):
+    """Store one run: <name>.json (summary, parameters, provenance) and <name>.csv (the
+    load-displacement curve, at most ~400 rows), written then renamed."""
+    directory.mkdir(parents=True, exist_ok=True)
+    disp, load = load_curve(result)
+    stride = max(1, len(disp) // 400)
+    keep = np.unique(np.r_[np.arange(0, len(disp), stride), np.argmax(load), len(disp) - 1])
+    rows = ["displacement_mm,load_kN_per_m"] + [f"{disp[k]:.6g},{load[k]:.6g}" for k in keep]
+    write_text(directory / f"{name}.csv", "\n".join(rows) + "\n")
+    summary = result.summary()
+    from ..rock.materials import load_material
+    material = load_material(case.material).to_dict()  # what this run's concrete was
+    write_json(directory / f"{name}.json",
+                      {"name": name, "summary": summary, "material": material,
+                       **(extra or {}),
+                       **provenance(case_parameters(case), seed=getattr(case, "seed", None),
+                                    wall_time_s=result.wall_s)})
+
+
+def read_run(directory, name: str) -> tuple:
+    """(summary dict, curve (disp mm, load kN/m)) of a stored run."""
+    data = json.loads((directory / f"{name}.json").read_text())
+    curve = np.loadtxt(directory / f"{name}.csv", delimiter=",", skiprows=1, ndmin=2)
+    return data, (curve[:, 0], curve[:, 1])
+

@@ -1,0 +1,120 @@
+"""Tables and figures of the laboratory validation studies (results/<test>/)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from . import cases as lab_study
+from ..common.atomic_write import save_figure, write_csv
+from ..common.provenance import REPO
+
+SUMMARY_COLUMNS = ["case", "peak_kN", "disp_at_peak_mm", "failure_mode", "particles", "steps",
+                   "wall_s"]
+
+
+def results_dir(test: str):
+    return REPO / "results" / test
+
+
+def write_summary(test: str, rows: list):
+    """Merge rows (by case) into results/<test>/summary.csv; base first."""
+    path = results_dir(test) / "summary.csv"
+    old = pd.read_csv(path) if path.exists() else pd.DataFrame(columns=SUMMARY_COLUMNS)
+    new = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
+    table = pd.concat([old[~old.case.isin(new.case)], new], ignore_index=True)
+    order = table.case.map(lambda c: (c != "base", not str(c).startswith("base"), str(c)))
+    table = table.iloc[sorted(range(len(table)), key=lambda i: order.iloc[i])]
+    write_csv(path, table[SUMMARY_COLUMNS])
+    return table
+
+
+def plot_curves(ax, curves, target=None, title=""):
+    """curves: [(label, disp mm, load kN/m)]; target: (peak kN/m, disp mm) of the lab."""
+    for label, disp, load in curves:
+        ax.plot(disp, load, lw=1.2, label=label)
+    if target is not None:
+        ax.plot([target[1]], [target[0]], "k*", ms=10, label="lab peak")
+    ax.set(xlabel="displacement (mm)", ylabel="load (kN per m of thickness)", title=title)
+    ax.legend(fontsize=7)
+
+
+def rate_checks(test: str, base, checks: dict) -> pd.DataFrame:
+    """Rows: check name, peak, peak of the base, relative change, below 3%?"""
+    rows = []
+    for name, result in checks.items():
+        p0, _ = lab_study.measured(base)
+        p1, _ = lab_study.measured(result)
+        rows.append({"check": name, "peak_kN": p1, "base_peak_kN": p0,
+                     "rel_change": p1 / p0 - 1.0, "below_3_percent": abs(p1 / p0 - 1) < 0.03})
+    table = pd.DataFrame(rows)
+    write_csv(results_dir(test) / "quasi_static_checks.csv", table)
+    return table
+
+
+def sensitivity_dir(test: str):
+    return results_dir(test) / "sensitivity"
+
+
+def collect_sensitivity(test: str):
+    """sensitivity.csv, one figure panel per parameter (with the base curve) and the
+    summary rows of every stored sensitivity run."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    directory = sensitivity_dir(test)
+    runs = sorted(directory.glob("*.json"))
+    if not runs:
+        return []
+    rows, curves = [], {}
+    for path in runs:
+        data, curve = lab_study.read_run(directory, path.stem)
+        s = data["summary"]
+        rows.append({"parameter": data["parameter"], "value": data["value"],
+                     "unit": lab_study.PARAMETERS[data["parameter"]][0],
+                     "peak_kN": s["peak_kN_per_m"], "disp_at_peak_mm": s["disp_at_peak_mm"],
+                     "failure_mode": s["failure_mode"], "particles": s["particles"],
+                     "steps": s["steps"], "wall_s": s["wall_s"], "case": path.stem})
+        curves.setdefault(data["parameter"], []).append((data["value"], curve))
+    table = pd.DataFrame(rows).sort_values(["parameter", "value"])
+    write_csv(results_dir(test) / "sensitivity.csv", table)
+    base_json = results_dir(test) / "runs" / "base.json"
+    base = lab_study.read_run(results_dir(test) / "runs", "base") if base_json.exists() else None
+    names = sorted(curves)
+    cols = min(3, len(names))
+    fig, axes = plt.subplots(math.ceil(len(names) / cols), cols,
+                             figsize=(4.2 * cols, 3.4 * math.ceil(len(names) / cols)),
+                             squeeze=False)
+    for ax, name in zip(axes.flat, names):
+        items = sorted(curves[name], key=lambda v: v[0])
+        series = [(f"{v:.3g}", c[0], c[1]) for v, c in items]
+        if base is not None:
+            base_value = base[0]["parameters_by_name"].get(name) \
+                if "parameters_by_name" in base[0] else None
+            label = "base" + (f" ({base_value:.3g})" if base_value is not None else "")
+            series.append((label, base[1][0], base[1][1]))
+        plot_curves(ax, series, target=lab_study.lab_targets(test),
+                    title=f"{name} ({lab_study.PARAMETERS[name][0]})")
+    for ax in list(axes.flat)[len(names):]:
+        ax.axis("off")
+    fig.tight_layout()
+    save_figure(fig, results_dir(test) / "sensitivity.png")
+    plt.close(fig)
+    return [{k: r[k] for k in SUMMARY_COLUMNS} for r in rows]
+
+
+def base_parameter_values(case) -> dict:
+    """{parameter name: value} of a case, for every PARAMETERS entry that applies."""
+    out = {}
+    for name, (_, (where, attr)) in lab_study.PARAMETERS.items():
+        source = {"interface": getattr(case, "interface", None),
+                  "body": getattr(case, "body", None), "test": case}[where]
+        if name == "velocity_m_per_s":
+            attr = "pull_velocity_m_per_s" if hasattr(case, "pull_velocity_m_per_s") \
+                else "shear_velocity_m_per_s"
+        value = getattr(source, attr, None) if attr else None
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            out[name] = float(value)
+    return out
+

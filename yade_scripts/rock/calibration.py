@@ -1,0 +1,543 @@
+"""Calibration of the bonded rock and concrete (issue 3): back-analysis of CPM
+micro-parameters against macroscopic targets, at the particle size each study uses.
+
+Conventions: 2D slab, thickness t = mean particle diameter, stress = F / (L t)
+(``yade_scripts.conventions``); E and Poisson's ratio are the in-plane values of the 2D
+slab; compression positive.
+
+Set-up
+  Materials (``CASES``), each at its study's particle size:
+    concrete_pullout  pull-out block (Collins et al. 1989): UCS 38 MPa; mean diameter
+                      8.6 mm (5,680 balls fill 800 x 500 mm at this size; the paper's 10 mm
+                      is nominal, see the brief).
+    concrete_shear    direct-shear blocks (Spang 1988): UCS 40 MPa; 4 mm.
+    tunnel_rock       sandstone of the tunnel: E 200 MPa, nu 0.21, c 100 kPa, phi 35 deg
+                      (UCS = 2 c cos phi / (1 - sin phi) = 384 kPa); 1.9 m (about 11,000
+                      particles in 200 x 192 m; mean radius near 1 m, see the brief).
+  Concrete moduli: ACI 318-19 sec. 19.2.2.1(b), normalweight concrete,
+    E_c = 4700 sqrt(f'c) MPa with f'c the UCS: 28.97 GPa (38 MPa), 29.73 GPa (40 MPa).
+  Specimens: ``labtests.lab_specimen``, twice as high as wide, 30 mean diameters wide
+    (1,870 particles) for every material: ``studies/rock/specimen_size.py`` measures, over five
+    seeds, the width beyond which the mean UCS changes by less than 2%. Packing seeds:
+    every target is met by the mean over seeds 1-3 (``Case.seeds``): at this size the
+    UCS of one packing still differs from another's by up to 11% (the rock's nu by 24%;
+    seed_spread.csv), so a one-seed calibration would calibrate that packing. tunnel_rock's c and phi come from the
+    Mohr-Coulomb fit through the mean peak of the three seeds at each confining stress
+    (``Case.mohr_coulomb_on_all_seeds``); the concretes' c and phi (reported, not
+    targets) from seed 1. The spread over seeds 1-3 is written to seed_spread.csv.
+  Concrete Poisson's ratio: 0.2 (EN 1992-1-1:2004 3.1.3(4)), a target added here so that
+    ks/kn is fitted, not chosen.
+  Fixed parameters (model no more than needed): size ratio 1.66; relative ductility 30;
+    concrete density 2400 kg/m^3, rock 2600 kg/m^3 (Table 2).
+
+Back-analysis (automated; no hand tuning)
+  Each target is paired with one "knob", a multiplier of a group of CPM parameters:
+    youngs_modulus  <- young_Pa, with young * eps_crack_onset kept (the contact tensile
+                       strength): CPM is then exactly homogeneous, only strains scale,
+                       so this knob moves E alone;
+    ucs / cohesion  <- strength scale: sigma_t_Pa and eps_crack_onset together;
+    poissons_ratio  <- ks_over_kn (which also moves E and the strengths);
+    friction_angle  <- tan(friction_angle_deg).
+  The search solves log(achieved) = log(target) for all targets at once by successive
+  affine models in the logarithms of the knobs (a quasi-Newton method that tolerates
+  scatter): after every evaluation, an affine model log p = a + J log m is fitted by
+  least squares to all evaluations so far, each row of J pulled towards a prior
+  (``JACOBIAN_GUESS``: the diagonal and the known cross-effects of ks/kn, from scoping
+  runs) with weight ``RIDGE``; the next point is the model's Newton step from the best
+  evaluation, moving no knob by more than a factor exp(MAX_LOG_STEP). Why not plain
+  Broyden: the peaks of an 800-particle specimen scatter by several per cent under tiny
+  parameter changes (the crack pattern changes), and a secant through two nearby points
+  then reads scatter as sensitivity; a regression over all points does not. Stops when
+  every relative error is below ``TOLERANCE`` or after ``MAX_ITERATIONS``; the best
+  evaluation is kept. ``--resume`` continues an interrupted search from its log
+  (``results/calibration/.<name>_iterations_in_progress.csv``); with
+  ``--max-iterations=N`` at or below the evaluations logged, it re-evaluates the best one
+  and writes the report (how a search cut short by the time budget is finished).
+  One evaluation: a UCS test per seed of ``Case.seeds``, plus (tunnel_rock) two biaxial
+  tests per seed for the Mohr-Coulomb fit through the three mean peaks. The search starts
+  from the stored calibration if there is one (``start_params``), else from
+  ``Case.start``.
+Loading: the rate reaches the expected peak strain in ``steps_to_peak`` steps (tension
+  ``TENSION_RATE_FACTOR`` times slower); biaxial tests at ``confined_steps_to_peak`` with
+  local damping ``CONFINED_DAMPING`` (0.7); every
+  strength is the peak of the stress averaged over 2% of the peak strain
+  (``labtests.quasi_static_peak``).
+Report (with the calibrated parameters): UCS, E50, nu, biaxial at two confining stresses
+and the Mohr-Coulomb fit, direct tension (every seed); loading-rate checks (UCS and
+tension: the mean over the seeds at half the rate; one biaxial, first seed); the seed
+spread (seed_spread.csv); cost
+of every test (particles, contacts, steps, wall time).
+
+Known limits (see results/calibration/*.csv for the numbers)
+  * One packing of 1,870 particles is not the material: its UCS differs from another
+    seed's by 7-11 per cent (seed_spread.csv). Every material is calibrated on the mean
+    of three seeds.
+  * The rock's strength envelope is curved over 0-384 kPa: the Mohr-Coulomb line that
+    meets c and phi passes above the measured mean UCS (362 kPa against 384 kPa,
+    materials.csv, row ucs).
+
+Outputs (produced here; ``make calibrate``)
+  data/materials/<name>.json           calibrated parameters, loaded by every study
+  results/calibration/materials.csv    material, property, unit, target, achieved, rel_error
+  results/calibration/tests.csv        every final test: peak, E, nu, rate, cost
+  results/calibration/rate_checks.csv  peak at the rate and at half of it (the mean over
+                                       the seeds, then one row per seed)
+  results/calibration/seed_spread.csv  UCS, E, nu (and c, phi) per seed 1-3; mean, std
+  results/calibration/iterations.csv   the search history
+  results/calibration/<name>_stress_strain.png, <name>_mohr_coulomb.png
+  results/calibration/provenance.json
+
+Run: studies/rock/calibrate.py (``make calibrate``).
+"""
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..common.atomic_write import write_csv
+from ..common.provenance import REPO
+from . import labtests
+from .materials import CpmParams, PROPERTY_UNITS, load_material
+from .specimen import generate_packing
+
+OUT_DIR = REPO / "results" / "calibration"
+TOLERANCE = 0.03
+"""Stop when every searched property is within 3% (inside the issue's 5%, leaving room
+for the scatter between the search and the report)."""
+MAX_ITERATIONS = 14
+BIAXIAL_STRAIN_WINDOW = 4.0
+"""A biaxial test's strength is its peak up to this many times the UCS test's peak strain:
+confined rock with a high contact friction hardens slowly and its stress rises and drops
+(stick-slip) at large strain, where a peak would measure the end of the test."""
+WIDTH_PARTICLES = 30
+"""Specimen width of every calibration (mean diameters; height twice the width): the
+smallest whose mean UCS over five seeds is within 2% of the widest tested
+(``studies/rock/specimen_size.py``): concrete_shear -0.3% of 60 diameters (20: -8.0%),
+tunnel_rock +1.6% of 40 (20: -4.2%; seeds 1-3 alone: 20 -> 30 +10.4%)."""
+
+
+def steps_for_width(steps_to_peak: int, from_width: float, to_width: float) -> int:
+    """A step budget measured at one specimen width carried to another: a stress wave
+    needs proportionally more steps to cross a wider specimen."""
+    return round(steps_to_peak * to_width / from_width)
+
+
+CONCRETE_STEPS_TO_PEAK = steps_for_width(15000, 20, WIDTH_PARTICLES)
+"""The concretes' uniaxial tests (tension: ``TENSION_RATE_FACTOR`` times slower). 15,000
+steps kept 20-wide specimens rate-independent to 0.8-1.1%, but left 30-wide ones at
+1.6-1.9% (seed 1), hence 22,500 at 30 wide. Their biaxial tests run slower
+(``Case.confined_steps_to_peak``):
+concrete_shear at STEPS_TO_PEAK, concrete_pullout at twice it. Halving the rate moved the
+biaxial peaks (damping 0.7) by 3.6% and 4.1% at 15,000 steps, 0.36% and 2.2% at 30,000,
+concrete_pullout's by 0.27% at 60,000."""
+RIDGE = 0.01
+"""Weight of the prior Jacobian: about that of one extra evaluation 0.1 away in log knob."""
+MAX_LOG_STEP = 0.5
+CONFINED_DAMPING = 0.7
+"""NewtonIntegrator local damping of the biaxial tests (PFC's default 0.7; the uniaxial and
+tension tests keep LoadingSpec's 0.4). A biaxial test goes on to 4 times the UCS peak
+strain, past slips that release strain energy. Measured on the earlier calibrated
+parameters, seed 1, halving the rate: concrete_shear at 4 MPa moved 2.3% at 0.4, 0.6% at
+0.7; tunnel_rock at 192 kPa 5.7% at 0.4 (raw peak; 0.18% window-averaged), 0.12% at 0.7."""
+SPREAD_SEEDS = (1, 2, 3)
+"""Packing seeds of the seed-spread report (seed_spread.csv)."""
+STEPS_TO_PEAK = 30000
+"""Loading rate: the expected peak strain is reached in this many steps (15,000 left the
+rock's flat-topped UCS peak 3.9% rate-dependent)."""
+TENSION_RATE_FACTOR = 2
+"""Tension tests run this many times slower than the UCS test of their material. Measured
+on seed 1 (tensile strength, steps to the UCS peak strain): tunnel_rock 80.1, 76.3, 75.0
+kPa at 30,000, 60,000, 120,000; concrete_shear 10.31, 10.04, 9.84 MPa at 15,000, 30,000,
+60,000 (30-wide): the tensile peak keeps falling by about 2% per halving at the UCS rate."""
+
+
+def aci_318_modulus_Pa(fc_Pa: float) -> float:
+    """ACI 318-19 19.2.2.1(b): E_c = 4700 sqrt(f'c) MPa (normalweight concrete)."""
+    return 4700.0 * math.sqrt(fc_Pa / 1e6) * 1e6
+
+
+CONCRETE_POISSON = 0.2
+"""Poisson's ratio of uncracked concrete, EN 1992-1-1:2004 3.1.3(4); a target added to the
+issue's two so that ks/kn is set by data rather than by choice."""
+
+
+@dataclass(frozen=True)
+class Case:
+    """One material to calibrate.
+
+    mean_diameter_m (m), size_ratio (-): particle size of the study that uses it.
+    start: CPM parameters the search starts from.
+    targets: {property: value} in materials.PROPERTY_UNITS.
+    confining_Pa: confining stresses (Pa) of the biaxial tests.
+    calibrate_mohr_coulomb: whether the biaxial tests are part of each evaluation.
+    search: the properties the search drives (default: the targets).
+    """
+    name: str
+    description: str
+    mean_diameter_m: float
+    size_ratio: float
+    start: CpmParams
+    targets: dict
+    confining_Pa: tuple
+    calibrate_mohr_coulomb: bool = False
+    search: tuple = ()
+    steps_to_peak: int = STEPS_TO_PEAK
+    width_particles: float = WIDTH_PARTICLES
+    confined_steps_to_peak: int = STEPS_TO_PEAK
+    """Rate of the biaxial tests: the UCS peak strain in this many steps."""
+    seeds: tuple = (1,)
+    """Packing seeds the uniaxial targets (UCS, E, nu) are met on, as their mean."""
+    mohr_coulomb_on_all_seeds: bool = False
+    """Whether the biaxial tests run on every seed (c and phi from the mean peaks) or on
+    the first only (their cost, for a material without c and phi targets)."""
+
+    @property
+    def seed(self) -> int:
+        return self.seeds[0]
+
+    @property
+    def mohr_coulomb_seeds(self) -> tuple:
+        return self.seeds if self.mohr_coulomb_on_all_seeds else self.seeds[:1]
+
+    def search_targets(self) -> dict:
+        t = dict(self.targets)
+        if "cohesion" in t:
+            t["ucs"] = labtests.ucs_from_mohr_coulomb(t["cohesion"], t["friction_angle"])
+        return {n: t[n] for n in (self.search or self.targets)}
+
+    def expected_peak_strain(self) -> float:
+        ucs = self.targets.get("ucs") or labtests.ucs_from_mohr_coulomb(
+            self.targets["cohesion"], self.targets["friction_angle"])
+        # CPM specimens peak at roughly 1.5 times the linear-elastic strain.
+        return 1.5 * ucs / self.targets["youngs_modulus"]
+
+    def loading(self, **changes) -> labtests.LoadingSpec:
+        return labtests.quasi_static_loading(self.expected_peak_strain(), self.steps_to_peak,
+                                             **changes)
+
+    def tension_loading(self) -> labtests.LoadingSpec:
+        return labtests.quasi_static_loading(self.expected_peak_strain(),
+                                             TENSION_RATE_FACTOR * self.steps_to_peak,
+                                             kind="tension")
+
+    def confined_loading(self, sigma3_Pa: float, ucs_peak_strain: float) -> labtests.LoadingSpec:
+        """Biaxial test at sigma3_Pa (Pa): the rate of confined_steps_to_peak, the UCS
+        test's peak strain as the expected one, a window of BIAXIAL_STRAIN_WINDOW times
+        it, CONFINED_DAMPING."""
+        return labtests.quasi_static_loading(
+            self.expected_peak_strain(), self.confined_steps_to_peak).replace(
+            confining_stress_Pa=sigma3_Pa, expected_peak_strain=ucs_peak_strain,
+            max_strain=BIAXIAL_STRAIN_WINDOW * ucs_peak_strain, damping=CONFINED_DAMPING)
+
+    def packing(self, seed: int | None = None):
+        return generate_packing(labtests.lab_specimen(
+            self.mean_diameter_m, self.size_ratio, width_particles=self.width_particles,
+            seed=self.seed if seed is None else seed))
+
+    def packings(self):
+        return [self.packing(s) for s in self.seeds]
+
+
+# Starting points, from scoping runs (CPM is homogeneous: the same curve in units of its
+# strength and strain, so scoped values scale to the targets): concrete from an earlier
+# search at 15,000 steps to peak (its UCS rate check passed, one biaxial's missed 2% by
+# 0.3%: results/calibration/concrete_search_round1.csv); rock from a
+# first search that drove the UCS instead of c, with biaxial peaks read over 12 times the
+# UCS peak strain (results/calibration/rock_search_round1.csv).
+CASES = {
+    "concrete_pullout": Case(
+        "concrete_pullout", "concrete of the pull-out block (Collins et al. 1989)",
+        mean_diameter_m=0.0086, size_ratio=1.66,
+        start=CpmParams(young_Pa=50.30e9, ks_over_kn=0.5411, friction_angle_deg=38.7,
+                        sigma_t_Pa=22.62e6, eps_crack_onset=4.445e-4, rel_ductility=30,
+                        density_kg_m3=2400),
+        targets={"ucs": 38e6, "youngs_modulus": aci_318_modulus_Pa(38e6),
+                 "poissons_ratio": CONCRETE_POISSON},
+        confining_Pa=(0.1 * 38e6, 0.25 * 38e6),
+        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS,
+        # At 30,000 its 3.8 MPa biaxial peak moved by 2.23% when the rate was halved.
+        confined_steps_to_peak=2 * STEPS_TO_PEAK),
+    "concrete_shear": Case(
+        "concrete_shear", "concrete of the direct-shear blocks (Spang 1988)",
+        mean_diameter_m=0.004, size_ratio=1.66,
+        start=CpmParams(young_Pa=51.60e9, ks_over_kn=0.5410, friction_angle_deg=38.7,
+                        sigma_t_Pa=23.74e6, eps_crack_onset=4.577e-4, rel_ductility=30,
+                        density_kg_m3=2400),
+        targets={"ucs": 40e6, "youngs_modulus": aci_318_modulus_Pa(40e6),
+                 "poissons_ratio": CONCRETE_POISSON},
+        confining_Pa=(0.1 * 40e6, 0.25 * 40e6),
+        steps_to_peak=CONCRETE_STEPS_TO_PEAK, seeds=SPREAD_SEEDS),
+    "tunnel_rock": Case(
+        "tunnel_rock", "sandstone of the tunnel (design report: E, nu, c, phi)",
+        mean_diameter_m=1.9, size_ratio=1.66,
+        start=CpmParams(young_Pa=3.623e8, ks_over_kn=0.4903, friction_angle_deg=64.97,
+                        sigma_t_Pa=2.918e5, eps_crack_onset=8.264e-4, rel_ductility=30,
+                        density_kg_m3=2600),
+        targets={"youngs_modulus": 200e6, "poissons_ratio": 0.21, "cohesion": 100e3,
+                 "friction_angle": 35.0},
+        confining_Pa=(0.5 * 384e3, 1.0 * 384e3), calibrate_mohr_coulomb=True,
+        seeds=SPREAD_SEEDS, mohr_coulomb_on_all_seeds=True,
+        # Uniaxial budget measured at 20 wide, carried to 30 (45,000); the biaxial tests
+        # keep STEPS_TO_PEAK (rate-checked at this width).
+        steps_to_peak=steps_for_width(STEPS_TO_PEAK, 20, WIDTH_PARTICLES)),
+}
+
+# Knob of each target: how a multiplier m changes the CPM parameters.
+KNOBS = {
+    "youngs_modulus": lambda p, m: p.replace(young_Pa=p.young_Pa * m,
+                                             eps_crack_onset=p.eps_crack_onset / m),
+    "ucs": lambda p, m: p.replace(sigma_t_Pa=p.sigma_t_Pa * m,
+                                  eps_crack_onset=p.eps_crack_onset * m),
+    "cohesion": lambda p, m: p.replace(sigma_t_Pa=p.sigma_t_Pa * m,
+                                       eps_crack_onset=p.eps_crack_onset * m),
+    "poissons_ratio": lambda p, m: p.replace(ks_over_kn=p.ks_over_kn * m),
+    "friction_angle": lambda p, m: p.replace(friction_angle_deg=math.degrees(
+        math.atan(math.tan(math.radians(p.friction_angle_deg)) * m))),
+}
+
+
+# d log(property) / d log(knob) at the start; entries not listed are 0. Cross-effects of
+# ks/kn from scoping runs at ks/kn 0.2-1.1 (E ~ (ks/kn)^0.3, strength ~ (ks/kn)^0.6); the
+# friction entries from the affine model fitted to the first rock search (a higher
+# contact friction raises phi and, at a given UCS, lowers c).
+JACOBIAN_GUESS = {
+    ("youngs_modulus", "poissons_ratio"): 0.3,
+    ("ucs", "poissons_ratio"): 0.6,
+    ("ucs", "friction_angle"): 0.2,
+    ("cohesion", "poissons_ratio"): 0.5,
+    ("cohesion", "friction_angle"): -0.45,
+    ("friction_angle", "poissons_ratio"): -0.3,
+    ("friction_angle", "cohesion"): 0.15,
+}
+JACOBIAN_DIAGONAL = {"youngs_modulus": 1.0, "ucs": 1.0, "cohesion": 1.3,
+                     "poissons_ratio": -1.0, "friction_angle": 0.8}
+
+
+def initial_jacobian(names):
+    """Rows: properties (targets); columns: the knobs paired with them, same order."""
+    return np.array([[JACOBIAN_DIAGONAL[p] if p == k else JACOBIAN_GUESS.get((p, k), 0.0)
+                      for k in names] for p in names])
+
+
+def apply_knobs(start: CpmParams, log_m: dict) -> CpmParams:
+    p = start
+    for prop, x in log_m.items():
+        p = KNOBS[prop](p, math.exp(x))
+    return p
+
+
+def start_params(case: Case):
+    """The calibrated parameters if stored, else the starting point; and which it is."""
+    try:
+        return load_material(case.name).cpm, f"data/materials/{case.name}.json"
+    except FileNotFoundError:
+        return case.start, "calibration starting point"
+
+
+UCS_PROPERTIES = {"ucs": "peak_stress_Pa", "youngs_modulus": "youngs_modulus_Pa",
+                  "poissons_ratio": "poissons_ratio"}
+
+
+@dataclass
+class Evaluation:
+    """One evaluation of a parameter set: its properties (PROPERTY_UNITS) and the tests
+    run for them, per packing seed (first the UCS test, then the biaxial tests)."""
+    props: dict
+    by_seed: dict
+    mean_peaks: tuple = ()
+    """(sigma_3, mean sigma_1) pairs (Pa) the Mohr-Coulomb fit went through, if any."""
+
+    @property
+    def tests(self):
+        """The first seed's tests (curves, rate checks, regression data)."""
+        return next(iter(self.by_seed.values()))
+
+    @property
+    def ucs_tests(self):
+        return [t[0] for t in self.by_seed.values()]
+
+
+def evaluate(case: Case, cpm: CpmParams, packings, *, mohr_coulomb: bool,
+             done: Evaluation | None = None) -> Evaluation:
+    """Properties of cpm on ``packings`` (one per seed of case.seeds). UCS, E and nu are
+    means over the seeds. c and phi: a Mohr-Coulomb fit through the mean peak at each
+    confining stress (UCS included) over ``case.mohr_coulomb_seeds``. done: an earlier
+    evaluation of the same cpm whose tests are reused (the tests are deterministic)."""
+    by_seed = {s: list(t) for s, t in (done.by_seed.items() if done else ())}
+    for seed, packing in zip(case.seeds, packings):
+        if seed not in by_seed:
+            by_seed[seed] = [labtests.run_test(packing, cpm, case.loading())]
+    ucs_tests = [t[0] for t in by_seed.values()]
+    props = {k: float(np.mean([getattr(t, a) for t in ucs_tests]))
+             for k, a in UCS_PROPERTIES.items()}
+    if mohr_coulomb:
+        mc_seeds = case.mohr_coulomb_seeds
+        for seed, packing in zip(case.seeds, packings):
+            if seed not in mc_seeds or len(by_seed[seed]) > 1:
+                continue
+            ucs = by_seed[seed][0]
+            by_seed[seed] += [labtests.run_test(packing, cpm,
+                                                case.confined_loading(s3, ucs.strain_at_peak))
+                              for s3 in case.confining_Pa]
+        sigma3 = [0.0, *case.confining_Pa]
+        sigma1 = [float(np.mean([by_seed[s][i].peak_stress_Pa for s in mc_seeds]))
+                  for i in range(len(sigma3))]
+        props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(sigma3, sigma1)
+        return Evaluation(props, by_seed, tuple(zip(sigma3, sigma1)))
+    return Evaluation(props, by_seed)
+
+
+def fit_affine_model(xs, ys, jac_prior, ridge=RIDGE):
+    """Affine model y = a + J x of the log properties over the evaluations so far:
+    least squares over every evaluation, with each row of J pulled towards the prior
+    (ridge) so that one or two evaluations, or nearly equal ones, cannot make it
+    singular or let scatter pass for sensitivity."""
+    xs, ys = np.atleast_2d(xs), np.atleast_2d(ys)
+    n, m = xs.shape
+    design = np.hstack([np.ones((n, 1)), xs])
+    prior_rows = np.hstack([np.zeros((m, 1)), math.sqrt(ridge) * np.eye(m)])
+    a = np.empty(m)
+    jac = np.empty((m, m))
+    for k in range(m):
+        lhs = np.vstack([design, prior_rows])
+        rhs = np.concatenate([ys[:, k], math.sqrt(ridge) * jac_prior[k]])
+        coef = np.linalg.lstsq(lhs, rhs, rcond=None)[0]
+        a[k], jac[k] = coef[0], coef[1:]
+    return a, jac
+
+
+def calibrate(case: Case, log_rows: list, history=(), start_log_knobs=None,
+              max_iterations: int = MAX_ITERATIONS):
+    """Successive affine-model search (module docstring) from ``start_params`` (the stored
+    calibration if there is one); returns (cpm, its Evaluation, packings).
+    history: earlier evaluations (x, y) of the same case and start, resumed."""
+    packings = case.packings()
+    base, _ = start_params(case)
+    goal = case.search_targets()
+    names = list(goal)
+    target = np.log([goal[n] for n in names])
+    jac0 = initial_jacobian(names)
+    xs = [np.asarray(h[0], float) for h in history]
+    ys = [np.asarray(h[1], float) for h in history]
+    best = None
+    x = (_next_point(xs, ys, jac0, target) if xs else
+         np.array([(start_log_knobs or {}).get(n, 0.0) for n in names]))
+    last = max_iterations
+    if len(xs) >= max_iterations:
+        # A resumed search with no iteration left: evaluate its best point once more,
+        # for the curves and the report.
+        x = xs[int(np.argmin([np.abs(y - target).max() for y in ys]))]
+        last = len(xs) + 1
+    for it in range(len(xs) + 1, last + 1):
+        cpm = apply_knobs(base, dict(zip(names, x)))
+        ev = evaluate(case, cpm, packings, mohr_coulomb=case.calibrate_mohr_coulomb)
+        props = ev.props
+        err = {n: props[n] / goal[n] - 1 for n in names}
+        worst = max(abs(e) for e in err.values())
+        log_rows.append(dict(material=case.name, iteration=it,
+                             **{f"log_m_{n}": float(v) for n, v in zip(names, x)},
+                             **{f"{n}": v for n, v in props.items()},
+                             **{f"rel_error_{n}": err[n] for n in names},
+                             wall_s=sum(t.wall_s for ts in ev.by_seed.values() for t in ts)))
+        write_csv(OUT_DIR / f".{case.name}_iterations_in_progress.csv", log_rows)
+        print(case.name, "iteration", it, {n: f"{props[n]:.4g} ({err[n]:+.1%})" for n in names},
+              flush=True)
+        if best is None or worst < best[0]:
+            best = (worst, cpm, ev)
+        if worst < TOLERANCE:
+            break
+        xs.append(x.copy())
+        ys.append(np.log([max(props[n], 1e-30) for n in names]))
+        x = _next_point(xs, ys, jac0, target)
+    (OUT_DIR / f".{case.name}_iterations_in_progress.csv").unlink(missing_ok=True)
+    return best[1], best[2], packings
+
+
+def _next_point(xs, ys, jac0, target):
+    """Newton step of the affine model from the evaluation nearest the targets, at most
+    MAX_LOG_STEP in any knob."""
+    a, jac = fit_affine_model(xs, ys, jac0)
+    x_new = np.linalg.lstsq(jac, target - a, rcond=None)[0]
+    misfit = [np.abs(y - target).max() for y in ys]
+    x_best = xs[int(np.argmin(misfit))]
+    step = x_new - x_best
+    return x_best + step / max(1.0, np.abs(step).max() / MAX_LOG_STEP)
+
+
+def load_history(case: Case, path):
+    """Evaluations (x, y) of an interrupted search, from its iterations file."""
+    names = list(case.search_targets())
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(f) if r["material"] == case.name]
+    return [([float(r[f"log_m_{n}"]) for n in names], [math.log(float(r[n])) for n in names])
+            for r in rows], rows
+
+
+def report_tests(case: Case, cpm: CpmParams, packings, ev: Evaluation):
+    """The full set of tests on the calibrated parameters and the rate checks; the
+    search's best evaluation is reused (the tests are deterministic). Tension tests run on
+    every seed (the tensile strength is their mean). Rate checks: the UCS and tension
+    tests on the mean of the seeds (``labtests.mean_rate_check``; what is calibrated),
+    one biaxial test on the first seed. Returns (props, the first seed's tests with its
+    tension test, rate checks, the evaluation, the tension test of every seed)."""
+    if not case.calibrate_mohr_coulomb:
+        ev = evaluate(case, cpm, packings, mohr_coulomb=True, done=ev)
+    props, tests = dict(ev.props), list(ev.tests)
+    tension = [labtests.run_test(p, cpm, case.tension_loading()) for p in packings]
+    tests.append(tension[0])
+    props["tensile_strength"] = float(np.mean([t.peak_stress_Pa for t in tension]))
+    checks = [labtests.mean_rate_check(packings, cpm, case.loading(), bases=ev.ucs_tests),
+              labtests.mean_rate_check(packings, cpm, case.tension_loading(), bases=tension),
+              labtests.mean_rate_check(packings[:1], cpm, tests[1].loading, bases=tests[1:2])]
+    return props, tests, checks, ev, tension
+
+
+SPREAD_PROPERTIES = ("ucs", "youngs_modulus", "poissons_ratio", "cohesion", "friction_angle")
+
+
+def seed_spread(case: Case, cpm: CpmParams, ev: Evaluation):
+    """Every SPREAD_SEEDS packing tested with the calibrated cpm: UCS, E, nu (UCS test),
+    and, for a material whose targets include c and phi, the biaxial tests and each seed's
+    own Mohr-Coulomb fit. Tests of ``ev`` are reused. Returns (rows of seed_spread.csv,
+    tests run here as (seed, test))."""
+    rows, new_tests, values = [], [], {p: [] for p in SPREAD_PROPERTIES}
+    for seed in SPREAD_SEEDS:
+        packing = case.packing(seed)
+        seed_tests = list(ev.by_seed.get(seed, ()))
+        if not seed_tests:
+            seed_tests = [labtests.run_test(packing, cpm, case.loading())]
+            new_tests.append((seed, seed_tests[0]))
+        if case.calibrate_mohr_coulomb and len(seed_tests) == 1:
+            for sigma3 in case.confining_Pa:
+                b = labtests.run_test(packing, cpm,
+                                      case.confined_loading(sigma3, seed_tests[0].strain_at_peak))
+                seed_tests.append(b)
+                new_tests.append((seed, b))
+        u = seed_tests[0]
+        props = {k: getattr(u, a) for k, a in UCS_PROPERTIES.items()}
+        if case.calibrate_mohr_coulomb:
+            comp = [t for t in seed_tests if t.loading.kind == "compression"]
+            props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(
+                [t.loading.confining_stress_Pa for t in comp],
+                [t.peak_stress_Pa for t in comp])
+        for prop, v in props.items():
+            values[prop].append(v)
+            rows.append(dict(material=case.name, property=prop, unit=PROPERTY_UNITS[prop],
+                             seed=seed, value=v, particles=packing.count))
+    for prop, vs in values.items():
+        if not vs:
+            continue
+        mean, std = float(np.mean(vs)), float(np.std(vs, ddof=1))
+        unit = PROPERTY_UNITS[prop]
+        rows += [dict(material=case.name, property=prop, unit=unit, seed="mean", value=mean),
+                 dict(material=case.name, property=prop, unit=unit, seed="std", value=std),
+                 dict(material=case.name, property=prop, unit="-", seed="std_over_mean",
+                      value=std / abs(mean)),
+                 dict(material=case.name, property=prop, unit="-", seed="range_over_mean",
+                      value=(max(vs) - min(vs)) / abs(mean))]
+    return rows, new_tests
+
+
