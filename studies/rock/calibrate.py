@@ -100,8 +100,9 @@ from yade_scripts.rock import calibration, calibration_report  # noqa: E402
 
 
 def main(names, *, resume=False, start_log_knobs=None,
-         max_iterations=calibration.MAX_ITERATIONS):
+         max_iterations=calibration.MAX_ITERATIONS, processes=2):
     started = time.time()
+    calibration.PROCESSES = processes  # tests of an evaluation side by side
     for name in names:
         # 1. the search; 2. the report tests and the seed spread on its result;
         # 3. the material file with its tables, written together.
@@ -122,5 +123,8 @@ if __name__ == "__main__":
                                               arg.split("=", 1)[1].split(","))}
     iterations = next((int(a.split("=", 1)[1]) for a in args
                        if a.startswith("--max-iterations=")), calibration.MAX_ITERATIONS)
+    processes = next((int(a.split("=", 1)[1]) for a in args
+                      if a.startswith("--processes=")), 2)
     main([a for a in args if not a.startswith("-")] or list(calibration.CASES),
-         resume="--resume" in args, start_log_knobs=knobs, max_iterations=iterations)
+         resume="--resume" in args, start_log_knobs=knobs, max_iterations=iterations,
+         processes=processes)

@@ -92,6 +92,9 @@ Run: studies/rock/calibrate.py (``make calibrate``).
 from __future__ import annotations
 
 import csv
+import dataclasses
+import hashlib
+import json
 import math
 from dataclasses import dataclass
 
@@ -100,14 +103,21 @@ import numpy as np
 from ..common.atomic_write import write_csv
 from ..common.provenance import REPO
 from . import labtests
+from . import parallel_tests
 from .materials import CpmParams, PROPERTY_UNITS, load_material
-from .specimen import generate_packing
+from .specimen import GENERATOR_VERSION, generate_packing
 
 OUT_DIR = REPO / "results" / "calibration"
 TOLERANCE = 0.03
 """Stop when every searched property is within 3% (inside the issue's 5%, leaving room
 for the scatter between the search and the report)."""
 MAX_ITERATIONS = 14
+PROCESSES = 1
+"""Tests of one evaluation run side by side in this many YADE processes
+(``parallel_tests``; 1: in this process). The calibration study sets 2."""
+ENVELOPE_TOLERANCE = 0.10
+"""Largest error of a mean biaxial peak against the target Mohr-Coulomb line, for a
+material with c and phi targets (issue 10: every point within 10% over 0-3 MPa)."""
 BIAXIAL_STRAIN_WINDOW = 4.0
 """A biaxial test's strength is its peak up to this many times the UCS test's peak strain:
 confined rock with a high contact friction hardens slowly and its stress rises and drops
@@ -193,6 +203,19 @@ class Case:
     mohr_coulomb_on_all_seeds: bool = False
     """Whether the biaxial tests run on every seed (c and phi from the mean peaks) or on
     the first only (their cost, for a material without c and phi targets)."""
+    confined_strain_rule: str = "ucs_peak"
+    """How a biaxial test's expected peak strain is set: "ucs_peak", the UCS test's peak
+    strain of the same seed (a window of BIAXIAL_STRAIN_WINDOW times it); "target",
+    1.5 (sigma_1,target - sigma_3) / E_target, which grows with the confinement (a window
+    of confined_strain_cap times it), for a material tested far above its UCS."""
+    confined_strain_cap: float = BIAXIAL_STRAIN_WINDOW
+    start_note: str = ""
+    """Where ``start`` comes from (the start rule, ``start_params``)."""
+    tolerances: dict = dataclasses.field(default_factory=dict)
+    """Search tolerance of a target (relative), where it is not TOLERANCE."""
+
+    def tolerance(self, prop: str) -> float:
+        return self.tolerances.get(prop, TOLERANCE)
 
     @property
     def seed(self) -> int:
@@ -206,6 +229,7 @@ class Case:
         t = dict(self.targets)
         if "cohesion" in t:
             t["ucs"] = labtests.ucs_from_mohr_coulomb(t["cohesion"], t["friction_angle"])
+            t["biaxial_strength_high"] = self.target_sigma1_Pa(max(self.confining_Pa))
         return {n: t[n] for n in (self.search or self.targets)}
 
     def expected_peak_strain(self) -> float:
@@ -223,14 +247,45 @@ class Case:
                                              TENSION_RATE_FACTOR * self.steps_to_peak,
                                              kind="tension")
 
-    def confined_loading(self, sigma3_Pa: float, ucs_peak_strain: float) -> labtests.LoadingSpec:
-        """Biaxial test at sigma3_Pa (Pa): the rate of confined_steps_to_peak, the UCS
-        test's peak strain as the expected one, a window of BIAXIAL_STRAIN_WINDOW times
-        it, CONFINED_DAMPING."""
+    def target_sigma1_Pa(self, sigma3_Pa: float) -> float:
+        """The target Mohr-Coulomb line at sigma3_Pa (Pa); needs c and phi targets."""
+        c, phi = self.targets["cohesion"], self.targets["friction_angle"]
+        s = math.sin(math.radians(phi))
+        return labtests.ucs_from_mohr_coulomb(c, phi) + (1 + s) / (1 - s) * sigma3_Pa
+
+    def confined_loading(self, sigma3_Pa: float,
+                         ucs_peak_strain: float | None = None) -> labtests.LoadingSpec:
+        """Biaxial test at sigma3_Pa (Pa): the rate of confined_steps_to_peak, the
+        expected peak strain of ``confined_strain_rule``, CONFINED_DAMPING."""
+        if self.confined_strain_rule == "target":
+            expected = 1.5 * (self.target_sigma1_Pa(sigma3_Pa) - sigma3_Pa) / \
+                self.targets["youngs_modulus"]
+            return labtests.quasi_static_loading(expected, self.confined_steps_to_peak).replace(
+                confining_stress_Pa=sigma3_Pa, max_strain=self.confined_strain_cap * expected,
+                damping=CONFINED_DAMPING)
         return labtests.quasi_static_loading(
             self.expected_peak_strain(), self.confined_steps_to_peak).replace(
             confining_stress_Pa=sigma3_Pa, expected_peak_strain=ucs_peak_strain,
-            max_strain=BIAXIAL_STRAIN_WINDOW * ucs_peak_strain, damping=CONFINED_DAMPING)
+            max_strain=self.confined_strain_cap * ucs_peak_strain, damping=CONFINED_DAMPING)
+
+    def protocol(self) -> dict:
+        """Everything that decides what an evaluation measures, but not the parameters:
+        a stored calibration made with another protocol is not a valid start."""
+        return {"generator_version": GENERATOR_VERSION, "width_particles": self.width_particles,
+                "mean_diameter_m": self.mean_diameter_m, "size_ratio": self.size_ratio,
+                "seeds": list(self.seeds), "targets": self.targets,
+                "confining_Pa": list(self.confining_Pa),
+                "mohr_coulomb_seeds": list(self.mohr_coulomb_seeds),
+                "steps_to_peak": self.steps_to_peak,
+                "confined_steps_to_peak": self.confined_steps_to_peak,
+                "confined_strain_rule": self.confined_strain_rule,
+                "confined_strain_cap": self.confined_strain_cap,
+                "confined_damping": CONFINED_DAMPING, "tension_rate_factor": TENSION_RATE_FACTOR,
+                "peak_window": labtests.LoadingSpec().peak_window}
+
+    def protocol_key(self) -> str:
+        text = json.dumps(self.protocol(), sort_keys=True, default=float)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def packing(self, seed: int | None = None):
         return generate_packing(labtests.lab_specimen(
@@ -241,19 +296,19 @@ class Case:
         return [self.packing(s) for s in self.seeds]
 
 
-# Starting points, from scoping runs (CPM is homogeneous: the same curve in units of its
-# strength and strain, so scoped values scale to the targets): concrete from an earlier
-# search at 15,000 steps to peak (its UCS rate check passed, one biaxial's missed 2% by
-# 0.3%: results/calibration/concrete_search_round1.csv); rock from a
-# first search that drove the UCS instead of c, with biaxial peaks read over 12 times the
-# UCS peak strain (results/calibration/rock_search_round1.csv).
+# The start rule (``start_params``): a stored calibration made with the case's protocol
+# (``Case.protocol_key``, written into the material file) is where a new search starts;
+# otherwise ``Case.start``, which each case states and explains (``start_note``), so that
+# `make calibrate` repeats what was done on any machine.
 CASES = {
     "concrete_pullout": Case(
         "concrete_pullout", "concrete of the pull-out block (Collins et al. 1989)",
         mean_diameter_m=0.0086, size_ratio=1.66,
-        start=CpmParams(young_Pa=50.30e9, ks_over_kn=0.5411, friction_angle_deg=38.7,
-                        sigma_t_Pa=22.62e6, eps_crack_onset=4.445e-4, rel_ductility=30,
+        start=CpmParams(young_Pa=50053313281.448204, ks_over_kn=0.5557748938501467,
+                        friction_angle_deg=38.7, sigma_t_Pa=20682982.601532932,
+                        eps_crack_onset=0.00040844565827668805, rel_ductility=30,
                         density_kg_m3=2400),
+        start_note="the calibration of 2026-12-13 (30 wide, seeds 1-3, packing generator 2)",
         targets={"ucs": 38e6, "youngs_modulus": aci_318_modulus_Pa(38e6),
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 38e6, 0.25 * 38e6),
@@ -263,9 +318,11 @@ CASES = {
     "concrete_shear": Case(
         "concrete_shear", "concrete of the direct-shear blocks (Spang 1988)",
         mean_diameter_m=0.004, size_ratio=1.66,
-        start=CpmParams(young_Pa=51.60e9, ks_over_kn=0.5410, friction_angle_deg=38.7,
-                        sigma_t_Pa=23.74e6, eps_crack_onset=4.577e-4, rel_ductility=30,
+        start=CpmParams(young_Pa=51380111543.91323, ks_over_kn=0.5602560923305293,
+                        friction_angle_deg=38.7, sigma_t_Pa=21546623.412882037,
+                        eps_crack_onset=0.00041706570222257164, rel_ductility=30,
                         density_kg_m3=2400),
+        start_note="the calibration of 2026-12-13 (30 wide, seeds 1-3, packing generator 2)",
         targets={"ucs": 40e6, "youngs_modulus": aci_318_modulus_Pa(40e6),
                  "poissons_ratio": CONCRETE_POISSON},
         confining_Pa=(0.1 * 40e6, 0.25 * 40e6),
@@ -273,16 +330,32 @@ CASES = {
     "tunnel_rock": Case(
         "tunnel_rock", "sandstone of the tunnel (design report: E, nu, c, phi)",
         mean_diameter_m=1.9, size_ratio=1.66,
-        start=CpmParams(young_Pa=3.623e8, ks_over_kn=0.4903, friction_angle_deg=64.97,
-                        sigma_t_Pa=2.918e5, eps_crack_onset=8.264e-4, rel_ductility=30,
+        start=CpmParams(young_Pa=365149483.4448692, ks_over_kn=0.5009456261758362,
+                        friction_angle_deg=55.72287320658138, sigma_t_Pa=310404.29603873024,
+                        eps_crack_onset=0.0008722287301536743, rel_ductility=30,
                         density_kg_m3=2600),
+        start_note=("the calibration of 2026-12-13 (c and phi over 0-384 kPa) with log knobs "
+                    "biaxial_strength_high (contact friction) -0.7, poissons_ratio -0.45, "
+                    "ucs (strength) +0.3: over 0.5-3 MPa that material read 18-28% above the "
+                    "target line (results/calibration/tunnel_envelope_before_recalibration"
+                    ".csv); the knobs come from the scoping evaluations of JACOBIAN_GUESS"),
         targets={"youngs_modulus": 200e6, "poissons_ratio": 0.21, "cohesion": 100e3,
                  "friction_angle": 35.0},
-        confining_Pa=(0.5 * 384e3, 1.0 * 384e3), calibrate_mohr_coulomb=True,
+        # The tunnel's stresses: about 2.2 MPa vertical at 86 m, up to 3.3 MPa at 120 m.
+        confining_Pa=(0.5e6, 1.0e6, 2.0e6, 3.0e6), calibrate_mohr_coulomb=True,
         seeds=SPREAD_SEEDS, mohr_coulomb_on_all_seeds=True,
-        # Uniaxial budget measured at 20 wide, carried to 30 (45,000); the biaxial tests
-        # keep STEPS_TO_PEAK (rate-checked at this width).
-        steps_to_peak=steps_for_width(STEPS_TO_PEAK, 20, WIDTH_PARTICLES)),
+        confined_strain_rule="target", confined_strain_cap=2.5,
+        # The envelope's two ends drive the search (the fit's c over 0-3 MPa is an
+        # intercept 0.4 MPa from points up to 14 MPa: seed scatter moves it by 20-30%);
+        # c and phi of the fit are reported, and every point must lie within
+        # ENVELOPE_TOLERANCE of the target line.
+        search=("youngs_modulus", "poissons_ratio", "ucs", "biaxial_strength_high"),
+        tolerances={"ucs": 0.05, "biaxial_strength_high": 0.05},
+        # Uniaxial budget measured at 20 wide, carried to 30 (45,000). Biaxial tests to
+        # 3 MPa: 30,000 steps to the expected peak left the 3 MPa peak 5% rate-dependent
+        # (tunnel_envelope_before_recalibration_tests.csv, seed 1 at half the rate).
+        steps_to_peak=steps_for_width(STEPS_TO_PEAK, 20, WIDTH_PARTICLES),
+        confined_steps_to_peak=2 * STEPS_TO_PEAK),
 }
 
 # Knob of each target: how a multiplier m changes the CPM parameters.
@@ -297,6 +370,7 @@ KNOBS = {
     "friction_angle": lambda p, m: p.replace(friction_angle_deg=math.degrees(
         math.atan(math.tan(math.radians(p.friction_angle_deg)) * m))),
 }
+KNOBS["biaxial_strength_high"] = KNOBS["friction_angle"]
 
 
 # d log(property) / d log(knob) at the start; entries not listed are 0. Cross-effects of
@@ -313,7 +387,20 @@ JACOBIAN_GUESS = {
     ("friction_angle", "cohesion"): 0.15,
 }
 JACOBIAN_DIAGONAL = {"youngs_modulus": 1.0, "ucs": 1.0, "cohesion": 1.3,
-                     "poissons_ratio": -1.0, "friction_angle": 0.8}
+                     "poissons_ratio": -1.0, "friction_angle": 0.8,
+                     "biaxial_strength_high": 0.3}
+# The rock's envelope over 0-3 MPa, driven by its two ends (UCS and the strength at 3 MPa):
+# scoping evaluations on 10-wide specimens, seeds 1-2, contact friction 71 / 61 / 47 deg
+# (log knob 0, -0.5, -1.0) and strength knob +0.3: the friction knob moves the 3 MPa
+# strength by 0.16-0.42 per log unit, the UCS hardly (< 0.05), E by -0.2 and nu by +0.67;
+# the strength knob moves the 3 MPa strength by 0.17.
+JACOBIAN_GUESS.update({
+    ("biaxial_strength_high", "ucs"): 0.2,
+    ("biaxial_strength_high", "poissons_ratio"): 0.5,
+    ("ucs", "biaxial_strength_high"): 0.0,
+    ("youngs_modulus", "biaxial_strength_high"): -0.2,
+    ("poissons_ratio", "biaxial_strength_high"): 0.67,
+})
 
 
 def initial_jacobian(names):
@@ -329,12 +416,24 @@ def apply_knobs(start: CpmParams, log_m: dict) -> CpmParams:
     return p
 
 
-def start_params(case: Case):
-    """The calibrated parameters if stored, else the starting point; and which it is."""
+def start_params(case: Case, materials_dir=None):
+    """The start rule: the stored calibration if it was made with this case's protocol
+    (``Case.protocol_key``), else ``Case.start``; and which it is."""
     try:
-        return load_material(case.name).cpm, f"data/materials/{case.name}.json"
+        stored = load_material(case.name, materials_dir)
     except FileNotFoundError:
-        return case.start, "calibration starting point"
+        stored = None
+    if stored is not None and stored.provenance.get("parameters", {}).get(
+            "protocol_key") == case.protocol_key():
+        return stored.cpm, f"data/materials/{case.name}.json (protocol {case.protocol_key()})"
+    return case.start, f"Case.start: {case.start_note or 'the case starting point'}"
+
+
+def run_tests(jobs) -> list:
+    """[(packing, cpm, loading)] run in PROCESSES processes (``parallel_tests``); in order."""
+    if PROCESSES <= 1:
+        return [labtests.run_test(p, c, lo) for p, c, lo in jobs]
+    return parallel_tests.run_tests([(p.spec, c, lo) for p, c, lo in jobs], PROCESSES)
 
 
 UCS_PROPERTIES = {"ucs": "peak_stress_Pa", "youngs_modulus": "youngs_modulus_Pa",
@@ -367,25 +466,45 @@ def evaluate(case: Case, cpm: CpmParams, packings, *, mohr_coulomb: bool,
     confining stress (UCS included) over ``case.mohr_coulomb_seeds``. done: an earlier
     evaluation of the same cpm whose tests are reused (the tests are deterministic)."""
     by_seed = {s: list(t) for s, t in (done.by_seed.items() if done else ())}
+    mc_seeds = case.mohr_coulomb_seeds if mohr_coulomb else ()
+    needs_confined = [(seed, packing) for seed, packing in zip(case.seeds, packings)
+                      if seed in mc_seeds and len(by_seed.get(seed, ())) <= 1]
+    # The UCS tests, and with them the biaxial tests that do not wait for their peak strain.
+    jobs, where = [], []
     for seed, packing in zip(case.seeds, packings):
         if seed not in by_seed:
-            by_seed[seed] = [labtests.run_test(packing, cpm, case.loading())]
-    ucs_tests = [t[0] for t in by_seed.values()]
+            jobs.append((packing, cpm, case.loading()))
+            where.append(seed)
+    target_rule = case.confined_strain_rule == "target"
+    if target_rule:
+        for seed, packing in needs_confined:
+            for s3 in case.confining_Pa:
+                jobs.append((packing, cpm, case.confined_loading(s3)))
+                where.append((seed, s3))
+    results = run_tests(jobs)
+    confined = {}
+    for w, r in zip(where, results):
+        if isinstance(w, tuple):
+            confined[w] = r
+        else:
+            by_seed[w] = [r]
+    if not target_rule:
+        jobs = [(packing, cpm, case.confined_loading(s3, by_seed[seed][0].strain_at_peak))
+                for seed, packing in needs_confined for s3 in case.confining_Pa]
+        for (seed, s3), r in zip([(seed, s3) for seed, _ in needs_confined
+                                  for s3 in case.confining_Pa], run_tests(jobs)):
+            confined[(seed, s3)] = r
+    for seed, _ in needs_confined:
+        by_seed[seed] = by_seed[seed][:1] + [confined[(seed, s3)] for s3 in case.confining_Pa]
+    ucs_tests = [by_seed[s][0] for s in case.seeds]
     props = {k: float(np.mean([getattr(t, a) for t in ucs_tests]))
              for k, a in UCS_PROPERTIES.items()}
     if mohr_coulomb:
-        mc_seeds = case.mohr_coulomb_seeds
-        for seed, packing in zip(case.seeds, packings):
-            if seed not in mc_seeds or len(by_seed[seed]) > 1:
-                continue
-            ucs = by_seed[seed][0]
-            by_seed[seed] += [labtests.run_test(packing, cpm,
-                                                case.confined_loading(s3, ucs.strain_at_peak))
-                              for s3 in case.confining_Pa]
         sigma3 = [0.0, *case.confining_Pa]
         sigma1 = [float(np.mean([by_seed[s][i].peak_stress_Pa for s in mc_seeds]))
                   for i in range(len(sigma3))]
         props["cohesion"], props["friction_angle"] = labtests.mohr_coulomb_fit(sigma3, sigma1)
+        props["biaxial_strength_high"] = sigma1[-1]
         return Evaluation(props, by_seed, tuple(zip(sigma3, sigma1)))
     return Evaluation(props, by_seed)
 
@@ -436,24 +555,38 @@ def calibrate(case: Case, log_rows: list, history=(), start_log_knobs=None,
         ev = evaluate(case, cpm, packings, mohr_coulomb=case.calibrate_mohr_coulomb)
         props = ev.props
         err = {n: props[n] / goal[n] - 1 for n in names}
-        worst = max(abs(e) for e in err.values())
+        # Score: the worst error in units of its tolerance; the envelope joins when the
+        # case has one (every mean biaxial peak within ENVELOPE_TOLERANCE of the line).
+        envelope = envelope_errors(case, ev)
+        worst = max([abs(e) / case.tolerance(n) for n, e in err.items()]
+                    + [abs(e) / ENVELOPE_TOLERANCE for e in envelope.values()])
         log_rows.append(dict(material=case.name, iteration=it,
                              **{f"log_m_{n}": float(v) for n, v in zip(names, x)},
                              **{f"{n}": v for n, v in props.items()},
                              **{f"rel_error_{n}": err[n] for n in names},
+                             **{f"envelope_error_{s3 / 1e6:g}MPa": e for s3, e in envelope.items()},
                              wall_s=sum(t.wall_s for ts in ev.by_seed.values() for t in ts)))
         write_csv(OUT_DIR / f".{case.name}_iterations_in_progress.csv", log_rows)
         print(case.name, "iteration", it, {n: f"{props[n]:.4g} ({err[n]:+.1%})" for n in names},
-              flush=True)
+              {f"{s3 / 1e6:g} MPa": f"{e:+.1%}" for s3, e in envelope.items()}, flush=True)
         if best is None or worst < best[0]:
             best = (worst, cpm, ev)
-        if worst < TOLERANCE:
+        if worst < 1.0:
             break
         xs.append(x.copy())
         ys.append(np.log([max(props[n], 1e-30) for n in names]))
         x = _next_point(xs, ys, jac0, target)
     (OUT_DIR / f".{case.name}_iterations_in_progress.csv").unlink(missing_ok=True)
     return best[1], best[2], packings
+
+
+def envelope_errors(case: Case, ev: Evaluation) -> dict:
+    """{sigma_3 (Pa): mean biaxial peak over the target line - 1} of an evaluation, for a
+    case with c and phi targets (else empty). The search drives c and phi of the fit; the
+    shape of the envelope between its points is the model's, and this reports it."""
+    if "cohesion" not in case.targets or not ev.mean_peaks:
+        return {}
+    return {s3: s1 / case.target_sigma1_Pa(s3) - 1 for s3, s1 in ev.mean_peaks if s3 > 0}
 
 
 def _next_point(xs, ys, jac0, target):
@@ -479,19 +612,34 @@ def load_history(case: Case, path):
 def report_tests(case: Case, cpm: CpmParams, packings, ev: Evaluation):
     """The full set of tests on the calibrated parameters and the rate checks; the
     search's best evaluation is reused (the tests are deterministic). Tension tests run on
-    every seed (the tensile strength is their mean). Rate checks: the UCS and tension
-    tests on the mean of the seeds (``labtests.mean_rate_check``; what is calibrated),
-    one biaxial test on the first seed. Returns (props, the first seed's tests with its
-    tension test, rate checks, the evaluation, the tension test of every seed)."""
+    every seed (the tensile strength is their mean). Rate checks at half the rate: the UCS
+    and tension tests on the mean of the seeds (``labtests.mean_rate_check``; what is
+    calibrated), the biaxial test at the highest confinement on the mean of the seeds the
+    biaxial tests ran on. Returns (props, the first seed's tests with its tension test,
+    rate checks, the evaluation, the tension test of every seed)."""
     if not case.calibrate_mohr_coulomb:
         ev = evaluate(case, cpm, packings, mohr_coulomb=True, done=ev)
     props, tests = dict(ev.props), list(ev.tests)
-    tension = [labtests.run_test(p, cpm, case.tension_loading()) for p in packings]
+    mc = [(p, ev.by_seed[s][-1]) for s, p in zip(case.seeds, packings)
+          if s in case.mohr_coulomb_seeds]
+    confined_loading = mc[0][1].loading
+    # One batch: tension on every seed, then every half-rate test.
+    jobs = ([(p, cpm, case.tension_loading()) for p in packings]
+            + [(p, cpm, labtests.half_rate(case.loading())) for p in packings]
+            + [(p, cpm, labtests.half_rate(case.tension_loading())) for p in packings]
+            + [(p, cpm, labtests.half_rate(confined_loading)) for p, _ in mc])
+    done = run_tests(jobs)
+    n = len(packings)
+    tension, half_ucs, half_tension, half_confined = (done[:n], done[n:2 * n],
+                                                      done[2 * n:3 * n], done[3 * n:])
     tests.append(tension[0])
     props["tensile_strength"] = float(np.mean([t.peak_stress_Pa for t in tension]))
-    checks = [labtests.mean_rate_check(packings, cpm, case.loading(), bases=ev.ucs_tests),
-              labtests.mean_rate_check(packings, cpm, case.tension_loading(), bases=tension),
-              labtests.mean_rate_check(packings[:1], cpm, tests[1].loading, bases=tests[1:2])]
+    checks = [labtests.mean_rate_check(packings, cpm, case.loading(), bases=ev.ucs_tests,
+                                       halves=half_ucs),
+              labtests.mean_rate_check(packings, cpm, case.tension_loading(), bases=tension,
+                                       halves=half_tension),
+              labtests.mean_rate_check([p for p, _ in mc], cpm, confined_loading,
+                                       bases=[t for _, t in mc], halves=half_confined)]
     return props, tests, checks, ev, tension
 
 

@@ -18,7 +18,8 @@ from ..common.atomic_write import csv_text, write_json, write_together
 from ..common.provenance import provenance as make_provenance
 from . import labtests
 from .calibration import (CASES, CONFINED_DAMPING, MAX_ITERATIONS, OUT_DIR, SPREAD_SEEDS,
-                          STEPS_TO_PEAK, TOLERANCE, Case, Evaluation, calibrate, load_history,
+                          STEPS_TO_PEAK, TOLERANCE, Case, Evaluation, calibrate, envelope_errors,
+                          load_history,
                           report_tests, seed_spread, start_params)
 from .calibration_figures import plot
 from .materials import PROPERTY_UNITS, CalibratedMaterial, material_path, material_text
@@ -77,8 +78,12 @@ def calibrate_material(case: Case, *, resume: bool = False, start_log_knobs=None
              "confined_damping": CONFINED_DAMPING,
              "youngs_modulus_source": ("ACI 318-19 19.2.2.1(b): 4700 sqrt(f'c) MPa"
                                        if "ucs" in case.targets else "design report"),
+             "protocol_key": case.protocol_key(), "protocol": case.protocol(),
+             "envelope_errors": {f"{s3:g}": e for s3, e in envelope_errors(case, ev).items()},
+             "packing_hashes": {str(s): p.content_hash() for s, p in zip(case.seeds, packings)},
              "ucs_test_for_regression": dict(
-                 tests[0].summary(), loading=dataclasses.asdict(tests[0].loading))},
+                 tests[0].summary(), loading=dataclasses.asdict(tests[0].loading),
+                 specimen=vars(packing.spec))},
             seed=case.seed, wall_time_s=time.time() - t0))
     return MaterialCalibration(case, material, props, tests, checks, ev, tension,
                                spread_rows, spread_tests, log_rows, search_wall, spread_wall,

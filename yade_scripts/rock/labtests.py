@@ -342,10 +342,17 @@ def ucs_from_mohr_coulomb(cohesion_Pa: float, friction_angle_deg: float) -> floa
     return 2 * cohesion_Pa * math.cos(phi) / (1 - math.sin(phi))
 
 
-def rate_check(packing, cpm, loading: LoadingSpec, base: TestResult | None = None) -> dict:
-    """Peak stress at the given rate and at half of it; relative change (-)."""
+def half_rate(loading: LoadingSpec) -> LoadingSpec:
+    """The same test at half the loading rate."""
+    return loading.replace(strain_per_step=0.5 * loading.strain_per_step)
+
+
+def rate_check(packing, cpm, loading: LoadingSpec, base: TestResult | None = None,
+               half: TestResult | None = None) -> dict:
+    """Peak stress at the given rate and at half of it; relative change (-). base, half:
+    those tests if already run (they are deterministic)."""
     base = base or run_test(packing, cpm, loading)
-    half = run_test(packing, cpm, loading.replace(strain_per_step=0.5 * loading.strain_per_step))
+    half = half or run_test(packing, cpm, half_rate(loading))
     return dict(kind=loading.kind, confining_stress_Pa=loading.confining_stress_Pa,
                 strain_per_step=loading.strain_per_step, peak_Pa=base.peak_stress_Pa,
                 peak_half_rate_Pa=half.peak_stress_Pa,
@@ -353,13 +360,15 @@ def rate_check(packing, cpm, loading: LoadingSpec, base: TestResult | None = Non
                 wall_s=base.wall_s + half.wall_s, half=half, base=base)
 
 
-def mean_rate_check(packings, cpm, loading: LoadingSpec, bases=None) -> dict:
+def mean_rate_check(packings, cpm, loading: LoadingSpec, bases=None, halves=None) -> dict:
     """``rate_check`` of the mean peak over several packings (seeds), the quantity a
     calibration meets. One brittle packing's peak can jump by a few per cent under any
     perturbation, the rate included, as its crack path changes; the largest change of a
     single packing is reported beside the mean's (``max_single_packing_change``)."""
     bases = list(bases) if bases is not None else [None] * len(packings)
-    checks = [rate_check(p, cpm, loading, base=b) for p, b in zip(packings, bases)]
+    halves = list(halves) if halves is not None else [None] * len(packings)
+    checks = [rate_check(p, cpm, loading, base=b, half=h)
+              for p, b, h in zip(packings, bases, halves)]
     peak = float(np.mean([c["peak_Pa"] for c in checks]))
     half = float(np.mean([c["peak_half_rate_Pa"] for c in checks]))
     return dict(kind=loading.kind, confining_stress_Pa=loading.confining_stress_Pa,

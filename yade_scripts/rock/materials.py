@@ -92,8 +92,10 @@ class CpmParams:
 PROPERTY_UNITS = {
     "ucs": "Pa", "youngs_modulus": "Pa", "poissons_ratio": "-", "cohesion": "Pa",
     "friction_angle": "deg", "tensile_strength": "Pa",
+    "biaxial_strength_high": "Pa",
 }
-"""Macroscopic properties a material file may state as targets or achieved values."""
+"""Macroscopic properties a material file may state as targets or achieved values
+(biaxial_strength_high: the mean biaxial peak at the calibration's highest confinement)."""
 
 
 @dataclass(frozen=True)

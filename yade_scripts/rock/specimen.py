@@ -35,9 +35,10 @@ assembly rearrange, remove floaters)
 Limits: the packing is isotropic and random, not crystalline (the size ratio must be
 large enough to prevent crystallisation: the default 1.66 of PFC practice is). The area
 fraction reached is the target less what the radius reductions of step 3 take (none
-below jamming; about 0.84 is reached with walls at size ratio 1.66). If the mean overlap
-is still above the tolerance after ``max_iterations``, ``generate_packing`` raises rather
-than return a compressed packing.
+below jamming; about 0.84 is reached with walls at size ratio 1.66). If the packing has
+not come to rest after ``max_iterations``, ``generate_packing`` raises
+``PackingNotConverged`` rather than return a packing that depends on where it stopped.
+Reproducibility: the same spec gives the same bits on any x86-64 machine (``_relax``).
 """
 from __future__ import annotations
 
@@ -58,8 +59,12 @@ MIN_PARTICLES_ACROSS = 5
 """Fewest mean particle diameters across the smallest side of a specimen: below this a
 "specimen" is a chain of a few particles, not a material."""
 
-GENERATOR_VERSION = 2
-"""Bumped whenever the algorithm changes, so cached packings of an older one are not reused."""
+GENERATOR_VERSION = 3
+"""Bumped whenever the algorithm changes, so cached packings of an older one are not reused.
+3: machine-independent arithmetic; the relaxation runs until at rest (an error if not)."""
+
+REST_FORCE_RATIO = 1e-2
+"""At rest: every disk's net force below this fraction of the mean overlap force (-)."""
 
 
 @dataclass(frozen=True)
@@ -75,7 +80,8 @@ class SpecimenSpec:
         a fraction of the mean radius; more means the target is far above jamming.
     bond_gap_ratio (-): gap, as a fraction of the sum of radii, within which two disks
         count as neighbours (and are bonded by ``rock.add_bonded_rock``).
-    max_iterations (-): cap of the relaxation loop.
+    max_iterations (-): cap of the relaxation loop; a packing not at rest by then is an
+        error (``generate_packing``), never returned.
     """
     width_m: float
     height_m: float
@@ -85,7 +91,7 @@ class SpecimenSpec:
     target_area_fraction: float = 0.84
     overlap_tolerance: float = 0.02
     bond_gap_ratio: float = 0.02
-    max_iterations: int = 5000
+    max_iterations: int = 200_000
 
     def __post_init__(self):
         w = require_positive("width_m", self.width_m, "m")
@@ -155,6 +161,14 @@ class Packing:
         """Mean diameter of the particles kept (the slab thickness, see ``conventions``)."""
         return float(2.0 * self.radii_m.mean())
 
+    def content_hash(self) -> str:
+        """sha256 (first 16 hex digits) of the radii and centres: which packing a result
+        was computed on (provenance)."""
+        h = hashlib.sha256()
+        h.update(np.ascontiguousarray(self.radii_m, dtype="<f8").tobytes())
+        h.update(np.ascontiguousarray(self.centres_m, dtype="<f8").tobytes())
+        return h.hexdigest()[:16]
+
     def neighbour_pairs(self, gap_ratio: float | None = None) -> np.ndarray:
         """Index pairs (M, 2) of disks whose gap is at most gap_ratio * (r_i + r_j)."""
         g = self.spec.bond_gap_ratio if gap_ratio is None else gap_ratio
@@ -181,7 +195,16 @@ def _relax(spec: SpecimenSpec, rng: np.random.Generator):
     """Steps 1-3 of the module docstring.
 
     Returns centres, radii, iterations, mean overlap ratio (over overlapping pairs, of
-    the mean radius), largest overlap ratio and the radius reduction factor applied.
+    the mean radius), largest overlap ratio, the radius reduction factor applied and
+    whether the packing came to rest (every net force below REST_FORCE_RATIO of the mean
+    overlap force) within ``max_iterations``.
+
+    Arithmetic: only element-wise numpy operations (IEEE-exact on every x86-64 CPU),
+    sequential sums (``np.bincount``) and numpy's pairwise reductions; no BLAS
+    (``np.linalg.norm``, ``@``) and no ``einsum``, whose results depend on the CPU's SIMD
+    kernels and thread count. The same seed therefore gives the same bits on any
+    x86-64 machine with this numpy and scipy (tests/yade_scripts/rock/test_specimen.py
+    checks it with numpy's SIMD dispatch switched off).
     """
     from scipy.spatial import cKDTree
     n = spec.expected_count()
@@ -201,21 +224,23 @@ def _relax(spec: SpecimenSpec, rng: np.random.Generator):
     pairs, c_at_build = None, None
     mean_ov = max_ov = 0.0
     shrink = 1.0
+    at_rest = False
     it = 0
     for it in range(1, spec.max_iterations + 1):
         if pairs is None or np.abs(c - c_at_build).max() > 0.5 * skin:
             pairs = cKDTree(c).query_pairs(2.0 * r.max() + skin, output_type="ndarray")
             c_at_build = c.copy()
         i, j = pairs[:, 0], pairs[:, 1]
-        dvec = c[j] - c[i]
-        dist = np.sqrt(np.einsum("ij,ij->i", dvec, dvec))
+        dx, dy = c[j, 0] - c[i, 0], c[j, 1] - c[i, 1]
+        dist = np.sqrt(dx * dx + dy * dy)
         ov = r[i] + r[j] - dist
         k = ov > 0
         i, j, ov = i[k], j[k], ov[k]
-        push = dvec[k] * (ov / np.maximum(dist[k], 1e-12 * rm))[:, None]
+        scale = ov / np.maximum(dist[k], 1e-12 * rm)
+        push_x, push_y = dx[k] * scale, dy[k] * scale
         f = np.empty_like(c)
-        for a in (0, 1):
-            f[:, a] = np.bincount(j, push[:, a], n) - np.bincount(i, push[:, a], n)
+        f[:, 0] = np.bincount(j, push_x, n) - np.bincount(i, push_x, n)
+        f[:, 1] = np.bincount(j, push_y, n) - np.bincount(i, push_y, n)
         # Frictionless rigid walls: the overlap with a wall pushes along its normal.
         wall = np.column_stack([r - c[:, 0], c[:, 0] + r - w, r - c[:, 1], c[:, 1] + r - h])
         f[:, 0] += np.clip(wall[:, 0], 0, None) - np.clip(wall[:, 1], 0, None)
@@ -225,8 +250,9 @@ def _relax(spec: SpecimenSpec, rng: np.random.Generator):
         max_ov = float(max(ov.max() if ov.size else 0.0, wall.max(), 0.0) / rm)
         # At rest: every net force small against the typical contact force (or absolute
         # when nothing overlaps, i.e. below jamming).
-        if np.abs(f).max() < max(1e-2 * mean_ov, 1e-6):
+        if np.abs(f).max() < max(REST_FORCE_RATIO * mean_ov, 1e-6):
             if mean_ov <= spec.overlap_tolerance:
+                at_rest = True
                 break
             # Jammed with too much overlap (locked-in isotropic stress): shrink every
             # radius by half the mean overlap and relax again, as PFC's isotropic-stress
@@ -237,8 +263,8 @@ def _relax(spec: SpecimenSpec, rng: np.random.Generator):
             v[:] = 0.0
             dt, alpha, n_pos = dt0, 0.1, 0
             continue
-        if np.einsum("ij,ij->", f, v) > 0:
-            v_norm, f_norm = np.linalg.norm(v), np.linalg.norm(f)
+        if np.sum(f * v) > 0:
+            v_norm, f_norm = math.sqrt(np.sum(v * v)), math.sqrt(np.sum(f * f))
             v = (1 - alpha) * v + alpha * f * (v_norm / max(f_norm, 1e-300))
             n_pos += 1
             if n_pos > 5:
@@ -251,7 +277,7 @@ def _relax(spec: SpecimenSpec, rng: np.random.Generator):
     # Place disks exactly inside the walls.
     c[:, 0] = np.clip(c[:, 0], r, w - r)
     c[:, 1] = np.clip(c[:, 1], r, h - r)
-    return c, r, it, mean_ov, max_ov, shrink
+    return c, r, it, mean_ov, max_ov, shrink, at_rest
 
 
 def _remove_floaters(c, r, gap_ratio):
@@ -265,6 +291,10 @@ def _remove_floaters(c, r, gap_ratio):
             return c, r, removed
         removed += int((~keep).sum())
         c, r = c[keep], r[keep]
+
+
+class PackingNotConverged(ValueError):
+    """The relaxation reached its iteration cap before the packing came to rest."""
 
 
 def cache_dir() -> Path:
@@ -281,13 +311,14 @@ def generate_packing(spec: SpecimenSpec, *, use_cache: bool = True) -> Packing:
                        float(z["mean_overlap_ratio"]), float(z["max_overlap_ratio"]),
                        int(z["floaters_removed"]))
     rng = np.random.default_rng(spec.seed)
-    c, r, iters, mean_ov, max_ov, shrink = _relax(spec, rng)
-    if mean_ov > spec.overlap_tolerance:
-        raise ValueError(
-            f"packing did not relax: mean overlap {mean_ov:.3g} of the mean radius after "
-            f"{iters} iterations > overlap_tolerance {spec.overlap_tolerance} (-); "
-            f"target_area_fraction {spec.target_area_fraction} (-) is probably too far "
-            "above jamming, or max_iterations too small")
+    c, r, iters, mean_ov, max_ov, shrink, at_rest = _relax(spec, rng)
+    if not at_rest or mean_ov > spec.overlap_tolerance:
+        raise PackingNotConverged(
+            f"packing did not come to rest within max_iterations {spec.max_iterations} (-): "
+            f"mean overlap {mean_ov:.3g} of the mean radius (overlap_tolerance "
+            f"{spec.overlap_tolerance}); raise max_iterations, or lower "
+            f"target_area_fraction {spec.target_area_fraction} (-) if it is far above "
+            "jamming")
     c, r, removed = _remove_floaters(c, r, spec.bond_gap_ratio)
     packing = Packing(spec, c, r, iters, mean_ov, max_ov, removed)
     if use_cache:

@@ -137,11 +137,12 @@ def test_mohr_coulomb_of_a_multi_seed_evaluation_is_fitted_to_the_mean_peaks(mon
     assert ev.props["friction_angle"] == pytest.approx(math.degrees(math.asin(sin_phi)))
     assert ev.props["youngs_modulus"] == pytest.approx(4e8)
     assert ev.props["poissons_ratio"] == pytest.approx(0.22)
-    assert len(calls) == 9 == len(set(calls))
+    runs = len(case.seeds) * (1 + len(case.confining_Pa))
+    assert len(calls) == runs == len(set(calls))
     assert ev.mean_peaks[0] == pytest.approx((0.0, np.mean(list(ucs.values()))))
     # Reusing the evaluation runs nothing more; one seed for the fit uses seed 1 only.
     calibrate.evaluate(case, None, [1, 2, 3], mohr_coulomb=True, done=ev)
-    assert len(calls) == 9
+    assert len(calls) == runs
     one = calibrate.evaluate(dc.replace(case, mohr_coulomb_on_all_seeds=False), None,
                              [1, 2, 3], mohr_coulomb=True)
     assert one.props["cohesion"] == pytest.approx(c * ucs[1] / np.mean(list(ucs.values())))
