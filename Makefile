@@ -1,5 +1,12 @@
 # Rock-bolt DEM study package. `make help` lists the targets.
 # Every target installs missing Debian packages and rebuilds the C++ engine when stale.
+#
+# Results are files, and make knows what is stale from content, not dates: each result
+# records the hashes of the study, package modules, engine sources and data it was made
+# from (yade_scripts/common/provenance.py). A result target's recipe runs its study only
+# when tools/stale.py reports the result stale (an input changed, it is missing, or it came
+# from an uncommitted tree) and otherwise only refreshes its date, so a fresh clone, whose
+# file dates are arbitrary, reruns nothing. FORCE=1 reruns regardless.
 
 PY       := /usr/bin/python3
 YADE     := yade-double
@@ -12,19 +19,28 @@ export OMP_NUM_THREADS ?= 1
 PIM_SOURCES := $(wildcard engines/include/pim/*.hpp engines/src/*.cpp engines/tests/*.cpp) \
                engines/CMakeLists.txt
 PIM_MODULE  := yade_scripts/.pim-built
+PKG_SOURCES := $(shell find yade_scripts -name '*.py')
 
-.PHONY: help deps engines test test-cpp test-py demo interface bench clean
+# $(call if-stale,RESULT.json,COMMAND): run COMMAND unless RESULT.json is up to date.
+define if-stale
+	@if [ "$(FORCE)" = "1" ] || ! $(PY) tools/stale.py $(1); then $(2); else touch $(1); fi
+endef
+
+.PHONY: help deps engines test test-cpp test-py demo clean
 help:
-	@echo "make demo       run a small bolted block on the embedded preset (results/demo/)"
-	@echo "make test       C++ tests (ctest) and Python/YADE tests (pytest)"
-	@echo "make interface  PIM invariance study: 3 sizes x 3 seeds, corrections on/off (results/interface/)"
-	@echo "make bench      coupling cost on a 11,000-particle slab (results/bench/coupling.csv)"
-	@echo "make calibrate  rock and concrete calibration (results/calibration/)"
-	@echo "make back-analysis  fit bolt/interface values to the lab tests (data/fitted/)"
-	@echo "make pullout    pull-out test, base case and quasi-static checks (results/pullout/)"
-	@echo "make shear      direct shear test of a bolted joint (results/shear/)"
-	@echo "make lab-sensitivity  parameter sensitivity of both lab tests (yade-batch tables)"
-	@echo "make clean      remove the build"
+	@echo "make demo         run a small bolted block on the embedded preset (results/demo/)"
+	@echo "make test         C++ tests (ctest) and Python/YADE tests (pytest)"
+	@echo "make calibrate    rock and concrete calibration (data/materials/, results/calibration/)"
+	@echo "make tunnel       the tunnel study: every table, closed-form check, figures (results/tunnel/)"
+	@echo "make tunnel-envelope  tunnel_rock strength at 0.5-3 MPa (results/calibration/tunnel_envelope.*)"
+	@echo "make interface    PIM invariance study (results/interface/)"
+	@echo "make bench        coupling cost benchmark (results/bench/)"
+	@echo "make back-analysis  refit the lab tests' free values (overwrites data/fitted/*.json)"
+	@echo "make pullout      pull-out test (results/pullout/)"
+	@echo "make shear        direct shear test (results/shear/)"
+	@echo "make lab-sensitivity  lab tests' parameter sensitivity (yade-batch tables)"
+	@echo "make clean        remove the build"
+	@echo "FORCE=1 reruns a result even when it is up to date; see README for run times."
 
 deps:
 	@tools/install-deps.sh
@@ -46,14 +62,9 @@ test-py: engines
 
 test: test-cpp test-py
 
+# The main job on its embedded quick preset: always runs (about a minute).
 demo: engines
 	$(YADE) -n -x studies/demo.py
-
-interface: engines
-	$(YADE) -n -x studies/bolts/interface_invariance.py
-
-bench: engines
-	$(YADE) -n -j1 -x studies/bolts/bench_coupling.py
 
 clean:
 	rm -rf build $(PIM_MODULE) yade_scripts/_pim*.so

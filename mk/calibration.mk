@@ -1,27 +1,36 @@
-# Calibration of the bonded rock and concrete (issue 3); included by the main Makefile,
-# which defines YADE, PY and deps.
-CALIB_DIR     := results/calibration
-CALIB_SOURCES := studies/rock/calibrate.py yade_scripts/rock/labtests.py yade_scripts/rock/bonding.py \
-                 yade_scripts/rock/specimen.py yade_scripts/rock/materials.py yade_scripts/common/scene.py yade_scripts/rock/calibration.py yade_scripts/rock/calibration_report.py
+# Calibration of the bonded rock and concrete; included by the main Makefile (PY, YADE,
+# deps, if-stale). Hours on this machine (README): the materials are data that every study
+# reads, so a calibration only runs when its result is stale.
+CALIB_DIR := results/calibration
+MATERIALS := data/materials/tunnel_rock.json data/materials/concrete_pullout.json \
+             data/materials/concrete_shear.json
 
-.PHONY: calibrate specimens-report specimen-size
+.PHONY: calibrate specimens-report specimen-size tunnel-envelope
 
-calibrate: $(CALIB_DIR)/materials.csv
-
-# One single-threaded run calibrates every material and writes data/materials/*.json.
-$(CALIB_DIR)/materials.csv: $(CALIB_SOURCES) | deps
-	$(YADE) -n -j1 -x studies/rock/calibrate.py
+# Explicit, never a side effect of another target: studies list the material files as
+# prerequisites (data), and no rule rebuilds them. Calibrates each stale material (or all
+# with FORCE=1); each is written with its tables, together.
+calibrate: | deps
+	@for m in tunnel_rock concrete_pullout concrete_shear; do \
+	    if [ "$(FORCE)" = "1" ] || ! $(PY) tools/stale.py data/materials/$$m.json; then \
+	        $(YADE) -n -j1 -x studies/rock/calibrate.py $$m --processes=2 || exit 1; fi; done
 
 # Particle counts of the paper's specimens (results/calibration/specimens.csv).
-specimens-report: | deps
-	$(PY) studies/rock/specimens_report.py
+specimens-report: $(CALIB_DIR)/specimens.json
+$(CALIB_DIR)/specimens.json: studies/rock/specimens_report.py $(PKG_SOURCES) | deps
+	$(call if-stale,$@,$(PY) studies/rock/specimens_report.py)
 
-# UCS against specimen width, the justification of the calibration specimen size
-# (the concrete and the rock, each at its calibrated parameters).
-specimen-size: $(CALIB_DIR)/specimen_size.csv $(CALIB_DIR)/specimen_size_tunnel_rock.csv
+# UCS against specimen width, the justification of the calibration specimen size.
+specimen-size: $(CALIB_DIR)/specimen_size.json $(CALIB_DIR)/specimen_size_tunnel_rock.json
+$(CALIB_DIR)/specimen_size.json: studies/rock/specimen_size.py $(MATERIALS) | deps
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/rock/specimen_size.py --material=concrete_shear)
+$(CALIB_DIR)/specimen_size_tunnel_rock.json: studies/rock/specimen_size.py $(MATERIALS) | deps
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/rock/specimen_size.py --material=tunnel_rock)
 
-$(CALIB_DIR)/specimen_size.csv: studies/rock/specimen_size.py $(CALIB_DIR)/materials.csv | deps
-	$(YADE) -n -j1 -x studies/rock/specimen_size.py --material=concrete_shear
-
-$(CALIB_DIR)/specimen_size_tunnel_rock.csv: studies/rock/specimen_size.py $(CALIB_DIR)/materials.csv | deps
-	$(YADE) -n -j1 -x studies/rock/specimen_size.py --material=tunnel_rock
+# tunnel_rock's strength at the tunnel's stresses (sigma_3 0.5-3 MPa, seeds 1-3).
+tunnel-envelope: $(CALIB_DIR)/tunnel_envelope.json
+$(CALIB_DIR)/tunnel_envelope.json: studies/rock/tunnel_envelope.py studies/rock/tunnel_envelope.table \
+                                   data/materials/tunnel_rock.json $(PKG_SOURCES) | deps
+	$(call if-stale,$@,yade-batch -j2 --job-threads=1 --log 'results/calibration/raw/batch.@.log' \
+	    studies/rock/tunnel_envelope.table studies/rock/tunnel_envelope.py && \
+	    $(YADE) -n -j1 -x studies/rock/tunnel_envelope.py collect)

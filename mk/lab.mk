@@ -1,28 +1,32 @@
-# Laboratory validation (issue 4): back analysis, pull-out, direct shear, sensitivity.
-# Included by the main Makefile, which defines YADE, PY, deps and the engine build.
-LAB_SOURCES := yade_scripts/lab/pullout.py yade_scripts/lab/direct_shear.py \
-               yade_scripts/lab/cases.py yade_scripts/lab/back_analysis.py yade_scripts/analysis/cracks.py \
-               yade_scripts/analysis/force_balance.py yade_scripts/bolts/bolted_block.py \
-               yade_scripts/bolts/pim_engine.py yade_scripts/bolts/body.py yade_scripts/bolts/interface.py \
-               data/materials/concrete_pullout.json data/materials/concrete_shear.json
+# Laboratory validation: back analysis, pull-out, direct shear, sensitivity. Included by the
+# main Makefile (YADE, PY, deps, engines, if-stale).
+LAB_DATA := data/materials/concrete_pullout.json data/materials/concrete_shear.json
 
 .PHONY: back-analysis pullout shear lab-sensitivity lab
 
-# Fitted values are data (committed); rebuilt when missing or older than their sources.
-back-analysis: data/fitted/pullout.json data/fitted/shear.json
+# A refit is an explicit act: it overwrites data/fitted/*.json, which the lab studies read.
+back-analysis: engines
+	$(YADE) -n -j1 -x studies/lab/back_analysis.py
 
-data/fitted/%.json: $(LAB_SOURCES) studies/lab/back_analysis.py | engines
-	$(YADE) -n -j1 -x studies/lab/back_analysis.py $*
+data/fitted/%.json:
+	@echo "data/fitted/$*.json is missing: run make back-analysis (it overwrites the fitted values)"; exit 1
 
-# Base case, quasi-static checks, figures; then the sensitivity rows rejoin summary.csv.
-pullout: data/fitted/pullout.json | engines
-	$(YADE) -n -j1 -x studies/lab/pullout.py
+pullout: results/pullout/runs/base.json
+results/pullout/runs/base.json: studies/lab/pullout.py data/fitted/pullout.json $(LAB_DATA) \
+                                $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/pullout.py)
 
-shear: data/fitted/shear.json | engines
-	$(YADE) -n -j1 -x studies/lab/shear.py
+shear: results/shear/runs/base.json
+results/shear/runs/base.json: studies/lab/shear.py data/fitted/shear.json $(LAB_DATA) \
+                              $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/shear.py)
 
-# Both tables in parallel jobs (yade-batch, one thread each), then figures and CSV.
-lab-sensitivity: data/fitted/pullout.json data/fitted/shear.json | engines
+# Both tables in parallel jobs (yade-batch, one thread each; a stored, up-to-date run is
+# skipped), then figures and CSV.
+lab-sensitivity: results/pullout/sensitivity.csv
+results/pullout/sensitivity.csv: studies/lab/lab_sensitivity.py studies/lab/pullout_sensitivity.table \
+                                 studies/lab/shear_sensitivity.table data/fitted/pullout.json \
+                                 data/fitted/shear.json $(LAB_DATA) $(PKG_SOURCES) | engines
 	@mkdir -p results/lab
 	yade-batch -j2 --job-threads=1 --log 'results/lab/batch.@.log' \
 	    studies/lab/pullout_sensitivity.table studies/lab/lab_sensitivity.py

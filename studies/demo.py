@@ -81,7 +81,9 @@ def main():
                      -O.forces.f(head)[1]))
         return rows[-1][2] >= p["pull_distance_m"]
 
-    run_until(pull, 100, max_steps=10_000_000, watch=watch)
+    # Bounded: three times the steps the pull needs at full speed, plus the ramp.
+    run_until(pull, 100, watch=watch, max_steps=int(
+        3 * p["pull_distance_m"] / (p["pull_velocity_m_per_s"] * O.dt)) + 2000)
     data = np.array(rows)
     t = pim.slab_thickness_m
     peak = float(data[:, 3].max())  # interface resistance

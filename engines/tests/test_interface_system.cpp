@@ -1,6 +1,8 @@
 // The whole driver on small hand-made scenes: balance, objectivity, installation, and the
 // macroscopic interface stiffness and strength that the PIM claims.
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "check.hpp"
@@ -254,7 +256,26 @@ static void brittle_cohesion_holds_c_L_t_then_breaks() {
     CHECK(std::abs(last) < 1e-9 * p.cohesion * area);
 }
 
+// Bad input stops the step before any force is computed, naming what is wrong.
+static void non_finite_positions_are_refused() {
+    for (int what = 0; what < 3; ++what) {
+        Scene s = sheared_face(Corrections{}, 0.4, 1, 0.0, 0.0);
+        if (what == 0) s.nodes[3].y = std::nan("");
+        if (what == 1) s.rocks[2].position.x = std::numeric_limits<double>::infinity();
+        if (what == 2) s.rocks[1].rotation_increment = std::nan("");
+        bool threw = false;
+        try {
+            s.step();
+        } catch (const std::invalid_argument& e) {
+            threw = std::string(e.what()).find(what == 0 ? "bolt node" : "rock particle") !=
+                    std::string::npos;
+        }
+        CHECK(threw);
+    }
+}
+
 int main() {
+    non_finite_positions_are_refused();
     brittle_cohesion_holds_c_L_t_then_breaks();
     recapture_keeps_the_face_elastic_until_its_total_strength();
     plain_areas_without_equalization();

@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from yade_scripts.common import scene  # noqa: E402
-from yade_scripts.bolts.body import BoltBodyParameters  # noqa: E402
+from yade_scripts.bolts.body import BoltBodyParameters, ball_centres  # noqa: E402
 from yade_scripts.bolts.bolted_block import GENERIC_ROCK  # noqa: E402
 from yade_scripts.common.conventions import PLANAR_BLOCKED_DOFS, slab_thickness_m  # noqa: E402
 from yade_scripts.common.guards import stable_timestep_s  # noqa: E402
@@ -35,7 +35,7 @@ from yade_scripts.bolts.interface import InterfaceParameters  # noqa: E402
 from yade_scripts.bolts.pim_engine import PimInterface, install_bolt  # noqa: E402
 from yade_scripts.common.atomic_write import write_json, write_text  # noqa: E402
 from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
-from yade_scripts.rock.bonding import add_bonded_rock, bond, bonding_radius_factor  # noqa: E402
+from yade_scripts.rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor  # noqa: E402,E501
 from yade_scripts.rock.specimen import SpecimenSpec, generate_packing  # noqa: E402
 
 WIDTH, DEPTH, MEAN_D = 200.0, 192.0, 1.94
@@ -100,8 +100,7 @@ def build_cpm(with_bolts: bool):
     if pim:
         for start, end in bolt_axes():
             install_bolt(pim, start, end, BOLT_D, BoltBodyParameters.paper_tunnel())
-    O.dt = 1e-12
-    bond()
+    bond_and_set_timestep(pim)
     return pim, len(sub.radii_m)
 
 
@@ -144,9 +143,7 @@ def build_jcfpm():
         length = np.linalg.norm(e - a)
         u = (e - a) / length
         n = np.array([-u[1], u[0]])
-        count = max(2, int(round(length / BOLT_D)))
-        for k in range(count):
-            c = a + r * u + (length - 2 * r) * u * k / (count - 1)
+        for c in ball_centres(a, e, BOLT_D):
             b = utils.sphere((c[0], c[1], 0.0), r, material=steel)
             b.state.blockedDOFs = PLANAR_BLOCKED_DOFS
             # A ball carries one joint normal: pairs with the rock on the +n face are

@@ -60,3 +60,19 @@ def test_wrong_array_shapes_are_rejected():
     with pytest.raises(ValueError, match="node positions"):
         system.step(nodes[:-1], ids, pos, radius, np.zeros(len(ids)),
                     np.zeros(1, np.int64), np.zeros(1, np.int64))
+
+
+def test_non_finite_positions_raise_before_the_step():
+    system = make_system()
+    system.add_bolt(0.15, 33)
+    nodes, ids, pos, radius = random_scene()
+    pairs = np.zeros(len(ids), np.int64), np.arange(len(ids))
+    bad = pos.copy()
+    bad[3, 0] = np.nan
+    with pytest.raises(ValueError, match="rock particle 3.*position"):
+        system.step(nodes, ids, bad, radius, np.zeros(len(ids)), *pairs)
+    nodes_bad = nodes.copy()
+    nodes_bad[0, 1] = np.inf
+    with pytest.raises(ValueError, match="bolt node position"):
+        system.step(nodes_bad, ids, pos, radius, np.zeros(len(ids)), *pairs)
+    assert len(system.contacts()["rock_id"]) == 0   # nothing was created

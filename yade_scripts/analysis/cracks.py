@@ -39,10 +39,40 @@ class CrackRecorder:
         if not self._bonds:
             raise ValueError("CrackRecorder: the bodies have no cohesive CPM bonds; "
                              "create it after rock.bond()")
+        self._baseline = set()
 
     @property
     def bond_count(self) -> int:
         return len(self._bonds)
+
+    def mark_baseline(self):
+        """Remember the bonds cracked now: ``cracks(since_baseline=True)`` leaves them out
+        (e.g. what a ground's own weight did before the excavation)."""
+        self._baseline = set(self._cracked())
+
+    def forget(self, ids):
+        """Stop watching the bonds of bodies that were removed on purpose (excavated):
+        their bonds are gone, not cracked."""
+        gone = set(int(i) for i in ids)
+        self._bonds = {k: v for k, v in self._bonds.items()
+                       if k[0] not in gone and k[1] not in gone}
+        self._baseline = {k for k in self._baseline if k in self._bonds}
+
+    def bond_midpoints(self) -> np.ndarray:
+        """(n, 2) midpoints of every watched bond at creation (m)."""
+        return np.array([rec[:2] for rec in self._bonds.values()]).reshape(-1, 2)
+
+    def _kind(self, rec):
+        x, y, omega, eps_t, onset, broken = rec
+        if broken or omega >= TENSILE_DAMAGE:
+            return "tensile"
+        if eps_t >= SHEAR_PLASTIC_STRAIN_OVER_ONSET * onset:
+            return "shear"
+        return None
+
+    def _cracked(self):
+        return {key: kind for key, rec in self._bonds.items()
+                if (kind := self._kind(rec)) is not None}
 
     def snapshot(self):
         """Read damage and plastic shear strain of every bond; mark removed bonds broken."""
@@ -59,18 +89,16 @@ class CrackRecorder:
             e = p.epsTPl
             rec[3] = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) ** 0.5
 
-    def cracks(self) -> dict:
-        """Cracked bonds: {'x_m', 'y_m' (midpoints), 'kind' ('tensile'/'shear')} arrays."""
+    def cracks(self, since_baseline: bool = False) -> dict:
+        """Cracked bonds: {'x_m', 'y_m' (midpoints), 'kind' ('tensile'/'shear')} arrays;
+        since_baseline: only those that cracked after ``mark_baseline``."""
         xs, ys, kinds = [], [], []
-        for x, y, omega, eps_t, onset, broken in self._bonds.values():
-            if broken or omega >= TENSILE_DAMAGE:
-                kind = "tensile"
-            elif eps_t >= SHEAR_PLASTIC_STRAIN_OVER_ONSET * onset:
-                kind = "shear"
-            else:
+        for key, kind in self._cracked().items():
+            if since_baseline and key in self._baseline:
                 continue
-            xs.append(x)
-            ys.append(y)
+            rec = self._bonds[key]
+            xs.append(rec[0])
+            ys.append(rec[1])
             kinds.append(kind)
         return {"x_m": np.array(xs), "y_m": np.array(ys), "kind": np.array(kinds, dtype=object)}
 

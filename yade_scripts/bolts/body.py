@@ -103,6 +103,79 @@ class BoltBodyParameters:
                 + self.bond_shear_stiffness_N_per_m3 * self.bond_area_m2(radius_m,
                                                                            slab_thickness_m))
 
+    def derived(self, radius_m: float, slab_thickness_m: float) -> dict:
+        """The YADE values these six PFC2D values become for balls of radius_m in a slab of
+        slab_thickness_m (SI units; the mapping of the module docstring)."""
+        r, t = radius_m, slab_thickness_m
+        kn = self.contact_normal_stiffness_N_per_m(r, t)
+        ks = self.contact_shear_stiffness_N_per_m(r, t)
+        area = self.bond_area_m2(r, t)
+        inertia = (2.0 * r) ** 3 * t / 12.0
+        mass = self.density_kg_per_m3 * 4.0 / 3.0 * math.pi * r ** 3
+        return {"contact_normal_stiffness_N_per_m": kn, "contact_shear_stiffness_N_per_m": ks,
+                "cohfrict_young_Pa": kn / r, "cohfrict_poisson": ks / kn,
+                "bond_area_m2": area, "bond_tensile_force_N": self.bond_normal_strength_Pa * area,
+                "bond_shear_force_N": self.bond_shear_strength_Pa * area,
+                "bending_stiffness_N_m_per_rad": self.bond_normal_stiffness_N_per_m3 * inertia,
+                "axial_stiffness_EA_N": kn * 2.0 * r, "ball_mass_kg": mass,
+                "timestep_limit_s": math.sqrt(mass / kn),
+                "pwave_timestep_s": r / math.sqrt((kn / r) / self.density_kg_per_m3)}
+
+    def describe(self, radius_m: float, slab_thickness_m: float) -> str:
+        """The derived YADE values, one per line with its unit and where it comes from."""
+        d = self.derived(radius_m, slab_thickness_m)
+        r, t = radius_m, slab_thickness_m
+        lines = [f"bolt body, balls of radius {r:g} m in a slab {t:g} m thick (CohFrict):",
+                 f"  contact normal stiffness  {d['contact_normal_stiffness_N_per_m']:.4g} N/m"
+                 "  (k_n,ball / 2 * t / 1 m + k_n,pb * 2 R t)",
+                 f"  contact shear stiffness   {d['contact_shear_stiffness_N_per_m']:.4g} N/m",
+                 f"  CohFrictMat young         {d['cohfrict_young_Pa']:.4g} Pa (k_n / R), "
+                 f"poisson {d['cohfrict_poisson']:.4g} (k_s / k_n)",
+                 f"  axial stiffness EA        {d['axial_stiffness_EA_N']:.4g} N (k_n * 2 R)",
+                 f"  bond tensile force limit  {d['bond_tensile_force_N']:.4g} N "
+                 "(sigma_c * 2 R t)",
+                 f"  bond shear force limit    {d['bond_shear_force_N']:.4g} N (tau_c * 2 R t)",
+                 f"  bending stiffness         {d['bending_stiffness_N_m_per_rad']:.4g} N m/rad"
+                 " (k_n,pb * (2R)^3 t / 12)",
+                 f"  ball mass                 {d['ball_mass_kg']:.4g} kg",
+                 f"  time step limit           {d['timestep_limit_s']:.4g} s (sqrt(m / k_n)); "
+                 f"P-wave {d['pwave_timestep_s']:.4g} s"]
+        return "\n".join(lines)
+
+    @classmethod
+    def from_steel(cls, bar_diameter_m: float, *, youngs_modulus_Pa: float = 200e9,
+                   yield_strength_Pa: float = 420e6, out_of_plane_spacing_m: float = 1.0,
+                   ball_diameter_m: float = 0.3, poissons_ratio: float = 0.3,
+                   density_kg_per_m3: float = 7850.0) -> "BoltBodyParameters":
+        """A bolt body (PFC2D values, per 1 m of thickness) of steel bars of bar_diameter_m
+        every out_of_plane_spacing_m along the tunnel, for 2D balls of ball_diameter_m:
+        axial stiffness E A_s / s, tensile and shear force limits f_y A_s / s and
+        f_y A_s / (s sqrt 3) (von Mises), the bars' mass per length; the ball springs carry
+        a thousandth of the stiffness (the bond carries the rest, as PFC's parallel bond)."""
+        for name, value, unit in (("bar_diameter_m", bar_diameter_m, "m"),
+                                  ("youngs_modulus_Pa", youngs_modulus_Pa, "Pa"),
+                                  ("yield_strength_Pa", yield_strength_Pa, "Pa"),
+                                  ("out_of_plane_spacing_m", out_of_plane_spacing_m, "m"),
+                                  ("ball_diameter_m", ball_diameter_m, "m"),
+                                  ("density_kg_per_m3", density_kg_per_m3, "kg/m^3")):
+            require_positive(f"steel bolt {name}", value, unit)
+        area_per_m = math.pi * bar_diameter_m ** 2 / 4.0 / out_of_plane_spacing_m  # m^2/m
+        d = ball_diameter_m
+        k_contact = youngs_modulus_Pa * area_per_m * UNIT_THICKNESS_M / d  # N/m, 1 m thick
+        bond_share = 1.0 - 1e-3
+        k_pb = bond_share * k_contact / (d * UNIT_THICKNESS_M)               # over A = d * 1 m
+        k_ball = 2.0 * (1.0 - bond_share) * k_contact                        # two in series
+        shear = 1.0 / (2.0 * (1.0 + poissons_ratio))
+        sigma = yield_strength_Pa * area_per_m / d
+        r = 0.5 * d
+        ball_density = density_kg_per_m3 * area_per_m * UNIT_THICKNESS_M * d / (
+            4.0 / 3.0 * math.pi * r ** 3)
+        return cls(particle_normal_stiffness_N_per_m=k_ball,
+                   particle_shear_stiffness_N_per_m=shear * k_ball,
+                   bond_normal_stiffness_N_per_m3=k_pb, bond_shear_stiffness_N_per_m3=shear * k_pb,
+                   bond_normal_strength_Pa=sigma, bond_shear_strength_Pa=sigma / math.sqrt(3.0),
+                   density_kg_per_m3=ball_density)
+
     def cohfrict_material(self, radius_m: float, slab_thickness_m: float):
         """The CohFrictMat that reproduces these bonds between balls of this radius."""
         from yade import wrapper as w
@@ -158,10 +231,8 @@ def lay_bolt_balls(start_m, end_m, diameter_m: float, body: BoltBodyParameters,
                    slab_thickness_m: float) -> Bolt:
     """Create the bonded ball chain of one bolt from start to end (m), in the x-y plane.
 
-    The balls have the bolt's diameter; their count is the axis length over the diameter,
-    rounded down (at least 2), their centres evenly spaced from start + R to end - R, so
-    neighbours touch or leave a gap below one diameter / (count - 1). Bonds are created at
-    once, at zero force.
+    The balls have the bolt's diameter, at ``ball_centres``. Bonds are created at once,
+    at zero force.
     """
     from yade import O, utils
 
@@ -183,13 +254,7 @@ def lay_bolt_balls(start_m, end_m, diameter_m: float, body: BoltBodyParameters,
     if not inside.any():
         raise ValueError(f"bolt from start_m {start} to end_m {end} (m) lies outside the rock "
                          f"[{xmin:.4g}, {xmax:.4g}] x [{ymin:.4g}, {ymax:.4g}] m")
-    # Neighbours touch or leave a small gap, never overlap: a broken fragile bond leaves a
-    # plain frictional contact that would push overlapping balls apart violently.
-    count = max(2, int(math.floor(length / diameter + 1e-9)))
-    t = np.array([end[0] - start[0], end[1] - start[1]]) / length
-    first = np.array(start) + radius * t
-    last = np.array(end) - radius * t
-    centres = first + (last - first) * (np.arange(count)[:, None] / (count - 1))
+    centres = ball_centres(start, end, diameter)
     _refuse_overlap_with_other_bolts(centres, radius)
     material = body.cohfrict_material(radius, slab_thickness_m)
     O.materials.append(material)
@@ -202,6 +267,21 @@ def lay_bolt_balls(start_m, end_m, diameter_m: float, body: BoltBodyParameters,
         ids.append(O.bodies.append(b))
     _bond_chain(ids)
     return Bolt(ids, radius, tuple(start), tuple(end), body)
+
+
+def ball_centres(start_m, end_m, diameter_m: float) -> np.ndarray:
+    """Centres (n, 2) of a bolt's balls from start to end (m): the axis length over the
+    diameter, rounded down (at least 2), evenly spaced from start + R to end - R. The one
+    rule for a bolt's ball count, for every bolt method. Rounded down, neighbours touch or
+    leave a small gap, never overlap: a broken fragile bond leaves a plain frictional
+    contact that would push overlapping balls apart violently."""
+    start, end = np.asarray(start_m[:2], float), np.asarray(end_m[:2], float)
+    length = float(np.hypot(*(end - start)))
+    radius = 0.5 * diameter_m
+    count = max(2, int(math.floor(length / diameter_m + 1e-9)))
+    t = (end - start) / length
+    first, last = start + radius * t, end - radius * t
+    return first + (last - first) * (np.arange(count)[:, None] / (count - 1))
 
 
 def _refuse_overlap_with_other_bolts(centres, radius):

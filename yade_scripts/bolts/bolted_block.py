@@ -7,11 +7,10 @@ from dataclasses import dataclass, field
 from ..common import scene
 from .body import BoltBodyParameters
 from ..common.conventions import slab_thickness_m
-from ..common.guards import check_timestep, stable_timestep_s
 from .interface import Corrections, InterfaceParameters
 from ..rock.materials import CpmParams
 from .pim_engine import PimInterface, install_bolt
-from ..rock.bonding import add_bonded_rock, bond, bonding_radius_factor
+from ..rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor
 from ..rock.specimen import SpecimenSpec, generate_packing
 
 # A generic sandstone-like bonded rock for scenes that are not about the rock itself;
@@ -63,8 +62,5 @@ def build_bolted_block(spec: BoltedBlock, after_newton=()):
                                      after_newton=list(after_newton))
     bolts = [install_bolt(pim, start, end, spec.bolt_diameter_m, spec.body)
              for start, end in spec.bolts]
-    O.dt = 1e-12  # the bonding step moves nothing
-    bond()
-    O.dt = stable_timestep_s(pim, spec.timestep_safety)
-    check_timestep(O.dt, pim)
+    bond_and_set_timestep(pim, spec.timestep_safety)
     return pim, bolts, rock_ids

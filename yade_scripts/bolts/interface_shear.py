@@ -30,13 +30,13 @@ import numpy as np
 
 from ..common import scene
 from ..common.conventions import slab_thickness_m
-from ..common.guards import EnergyWatch, check_timestep, stable_timestep_s
+from ..common.guards import EnergyWatch
 from .interface import Corrections, InterfaceParameters
 from .body import BoltBodyParameters
 from .pim_engine import PimInterface, install_bolt
 from ..common.runners import run_until
 from ..rock.materials import CpmParams
-from ..rock.bonding import add_bonded_rock, bond, bonding_radius_factor
+from ..rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor
 from ..rock.specimen import SpecimenSpec, generate_packing
 from ..common.validation import require_positive
 
@@ -110,10 +110,7 @@ def run_interface_shear(test: InterfaceShearTest, record_every: int = 50, verbos
     O.bodies[platen].state.blockedDOFs = "xzXYZ"
     O.bodies[platen].state.vel = (0, 0, 0)
 
-    O.dt = 1e-12
-    bond()
-    O.dt = stable_timestep_s(pim, test.timestep_safety)
-    check_timestep(O.dt, pim)
+    bond_and_set_timestep(pim, test.timestep_safety)
 
     # Period of the block on its interface spring: the time scale the loading must be slow
     # against (mass per area rho H over stiffness per area k_s).

@@ -25,8 +25,9 @@ def scene_timestep_limits_s(interface=None) -> dict:
 
 
 def pwave_timestep_s() -> float:
-    """min R sqrt(rho / E) (s) over the spheres that can move (YADE's PWaveTimeStep, but a
-    fixed body, e.g. a held bolt, does not limit the step)."""
+    """min R / sqrt(E / rho) (s) over the spheres that can move: YADE's PWaveTimeStep
+    (its formula), except that a fixed body, e.g. a held bolt, does not limit the step.
+    The one place the P-wave step is computed."""
     from yade import O
     from yade import wrapper as w
     dt = math.inf
@@ -35,7 +36,7 @@ def pwave_timestep_s() -> float:
             continue
         young = getattr(b.material, "young", 0.0)
         if young > 0:
-            dt = min(dt, b.shape.radius * math.sqrt(b.material.density / young))
+            dt = min(dt, b.shape.radius / math.sqrt(young / b.material.density))
     return dt
 
 

@@ -4,12 +4,15 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+from .provenance import note_input
+
 DATA_DIR = Path(__file__).resolve().parents[2] / "data" / "paper"
 
 
 def table_column(filename: str, column: str) -> dict:
     """{(group, parameter): value} of one value column of a parameter table."""
     path = DATA_DIR / filename
+    note_input(path)
     with path.open(newline="") as f:
         rows = list(csv.DictReader(f))
     if column not in rows[0]:

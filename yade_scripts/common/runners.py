@@ -23,9 +23,16 @@ def python_runner(function, iter_period: int, label: str):
                       label=label)
 
 
-def run_until(controller, period: int, max_steps: int, watch=None, label="controller"):
-    """Run the scene, calling controller() every `period` steps until it returns True (or
-    max_steps pass); the energy watch, if any, is checked at the end. Returns steps run."""
+class StopConditionNotReached(RuntimeError):
+    """A controlled run used up its step bound before its stop condition held."""
+
+
+def run_until(controller, period: int, max_steps: int, watch=None, label="controller",
+              require_stop: bool = True):
+    """Run the scene, calling controller() every `period` steps until it returns True,
+    for at most max_steps (a run is always bounded); the energy watch, if any, is checked
+    at the end. Returns the steps run. require_stop: reaching max_steps before the
+    controller returned True raises StopConditionNotReached."""
     from yade import O
     state = {"done": False}
 
@@ -44,4 +51,9 @@ def run_until(controller, period: int, max_steps: int, watch=None, label="contro
         registry().pop(label, None)
     if watch is not None:
         watch.raise_if_tripped()
+    if require_stop and not state["done"]:
+        raise StopConditionNotReached(
+            f"{label}: the stop condition did not hold within max_steps {int(max_steps)} "
+            "(steps); the loading did not reach its end (check the velocity, m/s, and the "
+            "step bound)")
     return O.iter - start

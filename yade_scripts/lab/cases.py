@@ -30,9 +30,10 @@ import numpy as np
 
 from .direct_shear import DirectShearTest, run_direct_shear
 from ..bolts.interface import InterfaceParameters
+from ..common.conventions import force_per_unit_thickness
 from ..common.paper_data import DATA_DIR as PAPER_DIR
 from ..common.atomic_write import write_json, write_text
-from ..common.provenance import REPO, provenance
+from ..common.provenance import REPO, note_input, provenance
 from .pullout import PullOutTest, run_pullout
 
 TESTS = ("pullout", "shear")
@@ -66,6 +67,7 @@ PARAMETERS = {
 def lab_targets(test: str) -> tuple:
     """(peak load kN per m, displacement at peak mm) of the lab test (lab_targets.csv)."""
     import csv
+    note_input(PAPER_DIR / "lab_targets.csv")
     with (PAPER_DIR / "lab_targets.csv").open(newline="") as f:
         rows = {(r["test"], r["quantity"]): r["value"] for r in csv.DictReader(f)}
     return float(rows[(test, "peak_load")]), float(rows[(test, "displacement_at_peak")])
@@ -109,6 +111,7 @@ def load_fitted(test: str) -> dict:
     if not path.exists():
         raise FileNotFoundError(f"{path} is missing: run `make back-analysis` (or "
                                 f"studies/lab/back_analysis.py {test}) first")
+    note_input(path)
     return json.loads(path.read_text())["fitted"]
 
 
@@ -150,7 +153,8 @@ def load_curve(result) -> tuple:
     """(displacement mm, load kN per metre of thickness) of a result."""
     c = result.curve
     load = c["pull_N"] if "pull_N" in c else c["shear_N"]
-    return c["displacement_m"] * 1e3, load / result.slab_thickness_m / 1e3
+    return (c["displacement_m"] * 1e3,
+            force_per_unit_thickness(load, result.slab_thickness_m) / 1e3)
 
 
 def measured(result) -> tuple:

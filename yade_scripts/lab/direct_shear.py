@@ -40,15 +40,15 @@ from ..common import scene
 from ..bolts.body import BoltBodyParameters, bolt_bond_states
 from ..common.conventions import slab_thickness_m
 from ..analysis.cracks import CrackRecorder
-from ..common.guards import EnergyWatch, check_timestep, stable_timestep_s
+from ..common.guards import EnergyWatch
 from ..bolts.interface import Corrections, InterfaceParameters
 from .result import LabResult
 from ..rock.materials import load_material
 from ..bolts.pim_engine import PimInterface, install_bolt
-from ..rock.bonding import add_bonded_rock, bond, bonding_radius_factor
-from ..common.runners import run_until
+from ..rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor
+from .control import DisplacementControl, run_displacement_controlled
 from ..rock.specimen import SpecimenSpec, generate_packing
-from ..common.validation import require_non_negative, require_positive
+from ..common.validation import require_at_least, require_non_negative, require_positive
 
 CRUSH_MIN_CRACKS = 5
 """Cracks near the bolt at the shear plane that count as crushed concrete (-)."""
@@ -105,6 +105,8 @@ class DirectShearTest:
         require_non_negative("damping", self.damping, "(-)")
         if self.mean_diameter_m is not None:
             require_positive("mean_diameter_m", self.mean_diameter_m, "m")
+        self.control()  # ramp_steps, record_every_steps, crack_every_steps (steps)
+        require_at_least("steps_after_bolt_break", self.steps_after_bolt_break, 0, "(steps)")
         if len(self.seeds) != 2:
             raise ValueError(f"seeds must give the lower and upper block's seed, got "
                              f"{self.seeds!r}")
@@ -114,6 +116,15 @@ class DirectShearTest:
 
     def replace(self, **changes) -> "DirectShearTest":
         return dataclasses.replace(self, **changes)
+
+    def control(self) -> DisplacementControl:
+        """The shear: the upper box at shear_velocity_m_per_s; stops after the peak once
+        the load is below stop_fraction of it beyond 1.1 times the peak's displacement and
+        min_displacement_m, or steps_after_bolt_break after a bolt bond broke."""
+        return DisplacementControl(self.shear_velocity_m_per_s, self.ramp_steps,
+                                   self.record_every_steps, self.crack_every_steps,
+                                   self.max_displacement_m, self.stop_fraction, 1.1,
+                                   self.min_displacement_m)
 
 
 @dataclass
@@ -153,9 +164,6 @@ def build(test: DirectShearTest):
     x = 0.5 * L
     bolt = install_bolt(pim, (x, 0.0), (x, 2 * H + test.shear_gap_m), test.bolt_diameter_m,
                         body)
-    O.dt = 1e-12
-    bond()
-    cracks = CrackRecorder(rock)
 
     def edge(ids, y_edge):
         out = []
@@ -173,8 +181,8 @@ def build(test: DirectShearTest):
     moving = edge(blocks[1], 2 * H + test.shear_gap_m)
     for i in fixed + moving:
         O.bodies[i].state.blockedDOFs = "xyzXYZ"
-    O.dt = stable_timestep_s(pim, test.timestep_safety)
-    check_timestep(O.dt, pim)
+    bond_and_set_timestep(pim, test.timestep_safety)
+    cracks = CrackRecorder(rock)
     bolt_y0 = {i: O.bodies[i].state.pos[1] for i in bolt.ball_ids}
     return dict(pim=pim, bolt=bolt, rock=rock, fixed=fixed, bolt_y0=bolt_y0, moving=moving, cracks=cracks,
                 watch=watch, slab_thickness_m=t, mean_diameter_m=d, shear_plane_y_m=plane,
@@ -188,39 +196,30 @@ def run_direct_shear(test: DirectShearTest) -> DirectShearResult:
     parts = build(test)
     moving, fixed = parts["moving"], parts["fixed"]
     x0 = np.array([O.bodies[i].state.pos[0] for i in moving])
-    start_iter = O.iter
-    rows = []
-    state = {"peak": 0.0, "peak_disp": 0.0}
+    state = {}
 
-    def control():
-        ramp = min(1.0, (O.iter - start_iter) / max(test.ramp_steps, 1))
-        v = ramp * test.shear_velocity_m_per_s
+    def drive(v):
         for i in moving:
             O.bodies[i].state.vel = (v, 0.0, 0.0)
-        if (O.iter - start_iter) % test.crack_every_steps < test.record_every_steps:
-            parts["cracks"].snapshot()
+
+    def measure():
         box = -sum(O.forces.f(i)[0] for i in moving)
         load = sum(O.forces.f(i)[0] for i in fixed)
         disp = O.bodies[moving[0]].state.pos[0] - x0[0]
-        rows.append((O.iter, O.time, disp, load, box))
-        if load > state["peak"]:
-            state["peak"], state["peak_disp"] = load, disp
-        if disp >= test.max_displacement_m:
-            return True
+        return load, disp, (O.iter, O.time, disp, load, box)
+
+    def bolt_broke_a_while_ago():
         # The PIM treats a bolt as one chain: a broken bolt's pieces are not modelled
         # apart, so the test ends shortly after the first bolt bond breaks.
         if state.get("broken_at") is None and not all(
                 ok for *_, ok in bolt_bond_states(parts["bolt"])):
             state["broken_at"] = O.iter
-        if state.get("broken_at") is not None and \
-                O.iter - state["broken_at"] >= test.steps_after_bolt_break:
-            return True
-        return (state["peak"] > 0 and load < test.stop_fraction * state["peak"]
-                and disp > max(1.1 * state["peak_disp"], test.min_displacement_m))
+        return state.get("broken_at") is not None and \
+            O.iter - state["broken_at"] >= test.steps_after_bolt_break
 
-    max_steps = int(3 * test.max_displacement_m / (test.shear_velocity_m_per_s * O.dt)
-                    + test.ramp_steps)
-    run_until(control, test.record_every_steps, max_steps, watch=parts["watch"])
+    rows = run_displacement_controlled(test.control(), drive=drive, measure=measure,
+                                       cracks=parts["cracks"], watch=parts["watch"],
+                                       extra_stop=bolt_broke_a_while_ago)
     parts["cracks"].snapshot()
     data = np.array(rows)
     curve = {k: data[:, j] for j, k in enumerate(

@@ -46,7 +46,7 @@ from ..common.guards import EnergyWatch, check_timestep
 from ..bolts.interface import Corrections, InterfaceParameters
 from .result import LabResult
 from ..rock.materials import load_material
-from ..common.runners import run_until
+from .control import DisplacementControl, run_displacement_controlled
 from ..common.validation import require_non_negative, require_positive
 
 CONE_MIN_CRACKS = 10
@@ -108,12 +108,20 @@ class PullOutTest:
         if not self.embedment_m < self.height_m:
             raise ValueError(f"embedment_m ({self.embedment_m} m) must be below the block's "
                              f"height_m ({self.height_m} m)")
+        self.control()  # ramp_steps, record_every_steps, crack_every_steps (steps)
         if not self.plate_clear_radius_m < 0.5 * self.width_m:
             raise ValueError(f"plate_clear_radius_m ({self.plate_clear_radius_m} m) leaves no "
                              f"bearing plate on a block {self.width_m} m wide")
 
     def replace(self, **changes) -> "PullOutTest":
         return dataclasses.replace(self, **changes)
+
+    def control(self) -> DisplacementControl:
+        """The pull: the head at pull_velocity_m_per_s; stops after the peak once the load
+        is below stop_fraction of it beyond 1.2 times the peak's displacement."""
+        return DisplacementControl(self.pull_velocity_m_per_s, self.ramp_steps,
+                                   self.record_every_steps, self.crack_every_steps,
+                                   self.max_displacement_m, self.stop_fraction, 1.2)
 
 
 @dataclass
@@ -206,30 +214,19 @@ def run_pullout(test: PullOutTest) -> PullOutResult:
     pim, bolt, head = parts["pim"], parts["bolt"], parts["head"]
     held = parts["base"] + parts["plate"]
     y0 = O.bodies[head].state.pos[1]
-    start_iter = O.iter
-    rows = []
-    state = {"peak": 0.0, "peak_disp": 0.0}
 
-    def control():
-        ramp = min(1.0, (O.iter - start_iter) / max(test.ramp_steps, 1))
-        O.bodies[head].state.vel = (0.0, ramp * test.pull_velocity_m_per_s, 0.0)
-        if (O.iter - start_iter) % test.crack_every_steps < test.record_every_steps:
-            parts["cracks"].snapshot()
+    def drive(v):
+        O.bodies[head].state.vel = (0.0, v, 0.0)
+
+    def measure():
         f_node = pim.last_forces[4] if pim.last_forces is not None else np.zeros((1, 2))
         pull = -float(f_node[:, 1].sum())
         reaction = sum(O.forces.f(i)[1] for i in held)
         disp = O.bodies[head].state.pos[1] - y0
-        rows.append((O.iter, O.time, disp, pull, -O.forces.f(head)[1], reaction))
-        if pull > state["peak"]:
-            state["peak"], state["peak_disp"] = pull, disp
-        if disp >= test.max_displacement_m:
-            return True
-        return (state["peak"] > 0 and pull < test.stop_fraction * state["peak"]
-                and disp > 1.2 * state["peak_disp"])
+        return pull, disp, (O.iter, O.time, disp, pull, -O.forces.f(head)[1], reaction)
 
-    max_steps = int(3 * test.max_displacement_m / (test.pull_velocity_m_per_s * O.dt)
-                    + test.ramp_steps)
-    run_until(control, test.record_every_steps, max_steps, watch=parts["watch"])
+    rows = run_displacement_controlled(test.control(), drive=drive, measure=measure,
+                                       cracks=parts["cracks"], watch=parts["watch"])
     parts["cracks"].snapshot()
     data = np.array(rows)
     curve = {k: data[:, j] for j, k in enumerate(

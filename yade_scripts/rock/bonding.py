@@ -10,7 +10,8 @@ Bonding procedure
   3. ``bond()`` runs that one step, while ``O.iter`` is below the Ip2's
      ``cohesiveThresholdIter`` (CPM makes contacts cohesive only then), and calls
      ``scene.reset_detection_radius()`` so later contacts form at touching distance,
-     frictional and unbonded.
+     frictional and unbonded. ``bond_and_set_timestep`` runs it and then sets the scene's
+     time step: the sequence every scene uses.
 CPM takes each bond's reference distance at this step, so the bonded block is at rest.
 """
 from __future__ import annotations
@@ -47,11 +48,18 @@ def add_bonded_rock(packing, material, *, offset_m=(0.0, 0.0), color=(0.7, 0.6, 
     return O.bodies.append(bodies)
 
 
-def set_timestep(safety: float = 0.5) -> float:
-    """O.dt = safety * the P-wave critical time step of the scene (s); returns it."""
-    from yade import O, utils
-    O.dt = safety * utils.PWaveTimeStep()
-    return O.dt
+def bond_and_set_timestep(interface=None, safety: float = 0.5) -> dict:
+    """The one sequence every scene uses once its bodies and engines are in place: the
+    bonding step (at a negligible time step: nothing moves, CPM takes each bond's
+    reference distance), then O.dt = safety times the scene's stable limit, interface
+    springs included (``common.guards``), checked. Returns {'bonds', 'dt_s'}."""
+    from yade import O
+    from ..common.guards import check_timestep, stable_timestep_s
+    O.dt = 1e-12
+    bonds = bond()
+    O.dt = stable_timestep_s(interface, safety)
+    check_timestep(O.dt, interface)
+    return {"bonds": bonds, "dt_s": O.dt}
 
 
 def bond() -> int:

@@ -173,8 +173,7 @@ def _build_scene(packing, cpm, loading):
     ids = rock.add_bonded_rock(packing, cpm)
     O.engines = scene.planar_engines(
         interaction_radius_factor=rock.bonding_radius_factor(packing), damping=loading.damping)
-    rock.set_timestep(loading.timestep_safety)
-    rock.bond()
+    rock.bond_and_set_timestep(None, loading.timestep_safety)
     return ids
 
 
@@ -259,19 +258,27 @@ def run_test(packing, cpm, loading: LoadingSpec) -> TestResult:
         rise = max(smooth) - smooth[0]
         softened = rise > 0 and smooth[-1] - smooth[0] < loading.stop_fraction * rise
         if (softened and steps > ramp_steps) or e > loading.max_strain:
+            stopped["done"] = True
             O.pause()
             return
         set_platen_speed(sign * v_full * min(1.0, (steps + 0.5 * chunk) / ramp_steps))
 
     global _RECORD
     _RECORD = record
+    stopped = {"done": False}
     set_platen_speed(sign * v_full * min(1.0, 0.5 * chunk / ramp_steps))
     O.engines = O.engines + [w.PyRunner(
         command="import yade_scripts.rock.labtests as _lt; _lt._RECORD()", iterPeriod=chunk,
         label="lab_recorder")]
-    O.run()
-    O.wait()
+    # Bounded: twice the steps to max_strain at the full rate, plus the ramp.
+    bound = int(2 * loading.max_strain / loading.strain_per_step) + ramp_steps + chunk
+    O.run(bound, True)
     _RECORD = None
+    if not stopped["done"]:
+        raise RuntimeError(
+            f"{loading.kind} test did not reach its end (softening or max_strain "
+            f"{loading.max_strain:g} (-)) within {bound} steps: check strain_per_step "
+            f"{loading.strain_per_step:g} (-/step)")
     wall = time.time() - t0
     eps_a, sig_a, eps_l = map(np.asarray, (eps_a, sig_a, eps_l))
     k_peak, peak = quasi_static_peak(eps_a, sig_a, window)
@@ -329,7 +336,10 @@ def mohr_coulomb_fit(sigma3_Pa, sigma1_Pa):
         raise ValueError("mohr_coulomb_fit needs >= 2 distinct confining stresses (Pa)")
     slope, intercept = np.polyfit(s3, s1, 1)
     if slope <= 1:
-        return float("nan"), 0.0
+        raise ValueError(
+            f"mohr_coulomb_fit: the peaks do not rise with the confinement (slope "
+            f"d sigma_1 / d sigma_3 = {slope:.4g} (-), at most 1): no friction angle; peaks "
+            f"{list(np.round(s1))} Pa at confining stresses {list(s3)} Pa")
     sin_phi = (slope - 1) / (slope + 1)
     phi = math.asin(sin_phi)
     c = intercept * (1 - sin_phi) / (2 * math.cos(phi))

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..common.atomic_write import write_text
+from ..common.provenance import note_input
 from ..common.validation import require_at_least, require_finite, require_positive, require_non_negative
 
 MATERIALS_DIR = Path(__file__).resolve().parents[2] / "data" / "materials"
@@ -149,6 +150,7 @@ def load_material(name: str, directory: Path | None = None) -> CalibratedMateria
     if not path.exists():
         raise FileNotFoundError(f"no calibrated material {name!r} at {path}; "
                                 "run `make calibrate`")
+    note_input(path)
     with open(path) as f:
         return CalibratedMaterial.from_dict(json.load(f))
 

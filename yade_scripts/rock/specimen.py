@@ -53,6 +53,7 @@ from pathlib import Path
 import numpy as np
 
 from ..common.atomic_write import save_npz
+from ..common.provenance import note_packing
 from ..common.validation import require_at_least, require_positive, require_finite
 
 MIN_PARTICLES_ACROSS = 5
@@ -307,9 +308,11 @@ def generate_packing(spec: SpecimenSpec, *, use_cache: bool = True) -> Packing:
     path = cache_dir() / "packings" / f"{spec.key()}.npz"
     if use_cache and path.exists():
         z = np.load(path)
-        return Packing(spec, z["centres_m"], z["radii_m"], int(z["iterations"]),
-                       float(z["mean_overlap_ratio"]), float(z["max_overlap_ratio"]),
-                       int(z["floaters_removed"]))
+        packing = Packing(spec, z["centres_m"], z["radii_m"], int(z["iterations"]),
+                          float(z["mean_overlap_ratio"]), float(z["max_overlap_ratio"]),
+                          int(z["floaters_removed"]))
+        note_packing(spec.key(), packing.content_hash())
+        return packing
     rng = np.random.default_rng(spec.seed)
     c, r, iters, mean_ov, max_ov, shrink, at_rest = _relax(spec, rng)
     if not at_rest or mean_ov > spec.overlap_tolerance:
@@ -321,6 +324,7 @@ def generate_packing(spec: SpecimenSpec, *, use_cache: bool = True) -> Packing:
             "jamming")
     c, r, removed = _remove_floaters(c, r, spec.bond_gap_ratio)
     packing = Packing(spec, c, r, iters, mean_ov, max_ov, removed)
+    note_packing(spec.key(), packing.content_hash())
     if use_cache:
         save_npz(path, centres_m=c, radii_m=r, iterations=iters, mean_overlap_ratio=mean_ov,
                  max_overlap_ratio=max_ov, floaters_removed=removed)

@@ -1,10 +1,11 @@
 // The PIM driver: every bolt-rock interface contact of a scene, updated once per time step
-// in a fixed order:
-//   prefix  - geometry on the current (deformed) bolt, contact detection and ending,
-//             (1) area equalization, (2) stiffness adjustment;
+// in four named stages (step()):
+//   prefix  - geometry on the current (deformed) bolt, contact detection and ending, the
+//             contacts of each bolt face sorted along it; then the prefix corrections;
 //   law     - the force-displacement update of each established contact (contact_law.hpp);
-//   suffix  - (3) surplus force recapture, (4) shear force compensation,
-//             (5) normal force redistribution, then the forces on the bodies.
+//   suffix  - the suffix corrections, which move force between the contacts of a face;
+//   scatter - the forces on the bodies.
+// The corrections and their order are one table, correction_steps.hpp.
 // It knows nothing of YADE or Python: positions in, forces out.
 #pragma once
 #include <algorithm>
@@ -16,6 +17,7 @@
 
 #include "pim/bolt_geometry.hpp"
 #include "pim/contact_law.hpp"
+#include "pim/correction_steps.hpp"
 #include "pim/corrections.hpp"
 #include "pim/parameters.hpp"
 
@@ -89,109 +91,24 @@ class InterfaceSystem {
 
     // One time step. nodes: all bolt ball centres (bolt after bolt, as registered);
     // rocks: the particles near any bolt; pairs: (bolt, index into rocks) candidates.
+    // The stages, in order: prefix (geometry, detection, ending; the prefix corrections),
+    // law, suffix (the suffix corrections), scatter (forces on the bodies).
     StepForces step(const std::vector<Vec3>& nodes, const std::vector<RockParticle>& rocks,
                     const std::vector<std::pair<int, std::size_t>>& pairs) {
-        if (nodes.size() != total_nodes_)
-            throw std::invalid_argument("expected " + std::to_string(total_nodes_) +
-                                        " bolt node positions, got " +
-                                        std::to_string(nodes.size()));
+        check_inputs(nodes, rocks, pairs);
         if (previous_nodes_.size() != nodes.size()) previous_nodes_ = nodes;
         StepForces out;
         out.rock_force.assign(rocks.size(), Vec3{});
         out.rock_torque.assign(rocks.size(), Vec3{});
         out.node_force.assign(nodes.size(), Vec3{});
-
-        // ---- prefix: geometry, detection, ending --------------------------------------
-        for (auto& kv : contacts_) kv.second.seen = false;
-        lengths_.resize(bolts_.size());
-        for (std::size_t b = 0; b < bolts_.size(); ++b)
-            lengths_[b] = interface_length(nodes, bolts_[b].first, bolts_[b].count, bolts_[b].radius);
-        // Per-face work lists, kept between steps so their storage is reused.
-        std::vector<std::vector<EndedContact>>& ended = ended_;
-        ended.resize(2 * bolts_.size());
-        for (auto& e : ended) e.clear();
-        for (const auto& [bolt, index] : pairs) {
-            if (bolt < 0 || bolt >= static_cast<int>(bolts_.size()) || index >= rocks.size())
-                throw std::invalid_argument("candidate pair out of range");
-            locate(bolt, rocks[index], index, nodes, ended);
+        detect(nodes, rocks, pairs);
+        std::vector<SideStep>& sides = sort_into_sides(rocks);
+        for (SideStep& side : sides) {
+            run_corrections(side, Stage::prefix);
+            law(side, nodes, rocks);
+            run_corrections(side, Stage::suffix);
         }
-        for (auto it = contacts_.begin(); it != contacts_.end();) {
-            if (!it->second.seen) {  // left the candidate list: treat as ended
-                end_contact(it->second, ended);
-                it = contacts_.erase(it);
-            } else {
-                ++it;
-            }
-        }
-
-        // Sides: contacts of each bolt face, sorted along the interface.
-        std::vector<std::vector<InterfaceContact*>>& sides = sides_;
-        sides.resize(2 * bolts_.size());
-        for (auto& side : sides) side.clear();
-        for (auto& kv : contacts_) sides[side_index(kv.second)].push_back(&kv.second);
-        for (std::size_t si = 0; si < sides.size(); ++si) {
-            auto& members = sides[si];
-            std::sort(members.begin(), members.end(), [](auto* a, auto* b) {
-                return a->arc_length < b->arc_length ||
-                       (a->arc_length == b->arc_length && a->rock_id < b->rock_id);
-            });
-            const Bolt& bolt = bolts_[si / 2];
-            const double length = lengths_[si / 2];
-            std::vector<SideContact> view(members.size());
-            for (std::size_t k = 0; k < members.size(); ++k) {
-                InterfaceContact& c = *members[k];
-                const RockParticle& rock = rocks[c.rock_index];
-                view[k] = {&c.force, c.arc_length, rock.radius, 0.0,
-                           c.established ? c.area : 0.0, c.normal, !c.established};
-                view[k].area = corrections_.area_equalization
-                                   ? 0.0
-                                   : plain_area(rock.radius, bolt.radius);
-            }
-            if (corrections_.area_equalization) equalize_areas(view, length, slab_thickness_);
-            adjust_stiffness(view, corrections_.normal_stiffness_adjustment,
-                             corrections_.shear_stiffness_adjustment);
-
-            // ---- law ------------------------------------------------------------------
-            std::vector<Vec3> surplus(members.size());
-            for (std::size_t k = 0; k < members.size(); ++k) {
-                InterfaceContact& c = *members[k];
-                c.area = view[k].area;
-                if (!c.established || c.area <= 0.0) continue;
-                rotate_into_plane(c.force, c.normal);
-                Vec3 shear_increment;
-                const double closure = relative_increment(c, rocks[c.rock_index], nodes,
-                                                          c.lateral_now, shear_increment);
-                surplus[k] = update_contact(c.force, params_, c.area, closure, shear_increment)
-                                 .shear_surplus;
-            }
-
-            // ---- suffix: corrections that move force between contacts ------------------
-            if (corrections_.surplus_force_recapture)
-                recapture_surplus(view, surplus, ended[si], params_);
-            if (corrections_.shear_force_compensation || corrections_.normal_force_redistribution)
-                share_with_new_contacts(view, corrections_.shear_force_compensation,
-                                        corrections_.normal_force_redistribution, params_);
-            if (corrections_.normal_force_redistribution)
-                redistribute_ended_normal_forces(view, ended[si]);
-            // Donors and receivers of force must respect their Coulomb limits again; a
-            // contact that slipped in the law stays marked as slipping.
-            if (corrections_.shear_force_compensation || corrections_.normal_force_redistribution)
-                for (InterfaceContact* c : members) {
-                    const bool slipped = c->force.slipping;
-                    apply_coulomb_limit(c->force,
-                                        shear_strength(params_, c->force, c->area));
-                    c->force.slipping = c->force.slipping || slipped;
-                }
-        }
-
-        // ---- forces on the bodies, equal and opposite at the contact point -------------
-        for (auto& kv : contacts_) {
-            InterfaceContact& c = kv.second;
-            apply_forces(c, rocks[c.rock_index], nodes, out);
-            c.previous_rock_position = rocks[c.rock_index].position;
-            c.lateral = c.lateral_now;
-            c.established = true;
-        }
+        scatter(nodes, rocks, out);
         previous_nodes_ = nodes;
         for (auto& bolt : bolts_) bolt.installed = true;
         return out;
@@ -221,6 +138,117 @@ class InterfaceSystem {
     }
 
    private:
+    // ---- prefix: geometry on the current bolt, contact detection and ending ---------
+    void check_inputs(const std::vector<Vec3>& nodes, const std::vector<RockParticle>& rocks,
+                      const std::vector<std::pair<int, std::size_t>>& pairs) const {
+        if (nodes.size() != total_nodes_)
+            throw std::invalid_argument("expected " + std::to_string(total_nodes_) +
+                                        " bolt node positions, got " +
+                                        std::to_string(nodes.size()));
+        for (const Vec3& n : nodes)
+            if (!std::isfinite(n.x) || !std::isfinite(n.y))
+                throw std::invalid_argument("a bolt node position (m) is not finite");
+        for (const RockParticle& r : rocks)
+            if (!std::isfinite(r.position.x) || !std::isfinite(r.position.y) ||
+                !std::isfinite(r.rotation_increment) || !(r.radius > 0))
+                throw std::invalid_argument("rock particle " + std::to_string(r.id) +
+                                            ": position (m), rotation increment (rad) or "
+                                            "radius (m) not finite and positive");
+        for (const auto& [bolt, index] : pairs)
+            if (bolt < 0 || bolt >= static_cast<int>(bolts_.size()) || index >= rocks.size())
+                throw std::invalid_argument("candidate pair out of range");
+    }
+
+    void detect(const std::vector<Vec3>& nodes, const std::vector<RockParticle>& rocks,
+                const std::vector<std::pair<int, std::size_t>>& pairs) {
+        for (auto& kv : contacts_) kv.second.seen = false;
+        lengths_.resize(bolts_.size());
+        for (std::size_t b = 0; b < bolts_.size(); ++b)
+            lengths_[b] = interface_length(nodes, bolts_[b].first, bolts_[b].count, bolts_[b].radius);
+        // Per-face work lists, kept between steps so their storage is reused.
+        ended_.resize(2 * bolts_.size());
+        for (auto& e : ended_) e.clear();
+        for (const auto& [bolt, index] : pairs) locate(bolt, rocks[index], index, nodes, ended_);
+        for (auto it = contacts_.begin(); it != contacts_.end();) {
+            if (!it->second.seen) {  // left the candidate list: treat as ended
+                end_contact(it->second, ended_);
+                it = contacts_.erase(it);
+            } else {
+                ++it;
+            }
+        }
+    }
+
+    // The contacts of each bolt face, sorted along the interface, with the corrections'
+    // view of them: this step's area (plain, until area equalization replaces it) and
+    // last step's (0 for a new contact).
+    std::vector<SideStep>& sort_into_sides(const std::vector<RockParticle>& rocks) {
+        sides_.resize(2 * bolts_.size());
+        for (std::size_t si = 0; si < sides_.size(); ++si) {
+            SideStep& side = sides_[si];
+            side.members.clear();
+            side.ended = &ended_[si];
+            side.params = &params_;
+            side.interface_length = lengths_[si / 2];
+            side.slab_thickness = slab_thickness_;
+        }
+        for (auto& kv : contacts_) sides_[side_index(kv.second)].members.push_back(&kv.second);
+        for (std::size_t si = 0; si < sides_.size(); ++si) {
+            SideStep& side = sides_[si];
+            auto& members = side.members;
+            std::sort(members.begin(), members.end(), [](auto* a, auto* b) {
+                return a->arc_length < b->arc_length ||
+                       (a->arc_length == b->arc_length && a->rock_id < b->rock_id);
+            });
+            const Bolt& bolt = bolts_[si / 2];
+            side.view.resize(members.size());
+            for (std::size_t k = 0; k < members.size(); ++k) {
+                InterfaceContact& c = *members[k];
+                const RockParticle& rock = rocks[c.rock_index];
+                side.view[k] = {&c.force, c.arc_length, rock.radius, 0.0,
+                                c.established ? c.area : 0.0, c.normal, !c.established};
+                side.view[k].area = corrections_.area_equalization
+                                        ? 0.0
+                                        : plain_area(rock.radius, bolt.radius);
+            }
+            side.surplus.assign(members.size(), Vec3{});
+        }
+        return sides_;
+    }
+
+    void run_corrections(SideStep& side, Stage stage) const {
+        for (const CorrectionStep& c : kCorrectionSteps)
+            if (c.stage == stage && c.enabled(corrections_)) c.apply(side, corrections_);
+    }
+
+    // ---- law: the force-displacement update of each established contact -------------
+    void law(SideStep& side, const std::vector<Vec3>& nodes,
+             const std::vector<RockParticle>& rocks) {
+        for (std::size_t k = 0; k < side.members.size(); ++k) {
+            InterfaceContact& c = *side.members[k];
+            c.area = side.view[k].area;
+            if (!c.established || c.area <= 0.0) continue;
+            rotate_into_plane(c.force, c.normal);
+            Vec3 shear_increment;
+            const double closure = relative_increment(c, rocks[c.rock_index], nodes,
+                                                      c.lateral_now, shear_increment);
+            side.surplus[k] =
+                update_contact(c.force, params_, c.area, closure, shear_increment).shear_surplus;
+        }
+    }
+
+    // ---- scatter: forces on the bodies, equal and opposite at the contact point -------
+    void scatter(const std::vector<Vec3>& nodes, const std::vector<RockParticle>& rocks,
+                 StepForces& out) {
+        for (auto& kv : contacts_) {
+            InterfaceContact& c = kv.second;
+            apply_forces(c, rocks[c.rock_index], nodes, out);
+            c.previous_rock_position = rocks[c.rock_index].position;
+            c.lateral = c.lateral_now;
+            c.established = true;
+        }
+    }
+
     struct Bolt {
         double radius;
         std::size_t first, count;
@@ -358,7 +386,7 @@ class InterfaceSystem {
     std::vector<Vec3> previous_nodes_;
     std::vector<double> lengths_;  // interface length of each bolt this step (m)
     std::vector<std::vector<EndedContact>> ended_;
-    std::vector<std::vector<InterfaceContact*>> sides_;
+    std::vector<SideStep> sides_;
     std::unordered_map<std::uint64_t, InterfaceContact> contacts_;
 };
 

@@ -97,3 +97,30 @@ def test_bolt_body_stiffness_maps_pfc_values_onto_the_slab():
     # half the ball stiffness (two balls in series), per metre of PFC thickness, times t,
     # plus the parallel bond over its area 2 r t.
     assert kn == pytest.approx(0.5 * 7e9 * t + 8e13 * 2 * r * t)
+
+
+def test_describe_reports_what_the_paper_values_become():
+    body = BoltBodyParameters.paper_tunnel()
+    d = body.derived(0.15, 1.9)
+    # k_n = k_n,ball / 2 * t + k_n,pb * 2 R t = 7e9 / 2 * 1.9 + 8e13 * 0.3 * 1.9
+    assert d["contact_normal_stiffness_N_per_m"] == pytest.approx(0.5 * 7e9 * 1.9 + 8e13 * 0.57)
+    assert d["bond_tensile_force_N"] == pytest.approx(1e9 * 0.57)
+    assert d["timestep_limit_s"] == pytest.approx(
+        (2800 * 4 / 3 * 3.141592653589793 * 0.15 ** 3 / d["contact_normal_stiffness_N_per_m"])
+        ** 0.5)
+    text = body.describe(0.15, 1.9)
+    assert "N/m" in text and "time step limit" in text and f"{d['ball_mass_kg']:.4g}" in text
+
+
+def test_steel_bolt_has_the_bars_axial_stiffness_strength_and_mass():
+    bar, s = 0.025, 1.5
+    body = BoltBodyParameters.from_steel(bar, out_of_plane_spacing_m=s)
+    t = 1.0   # per metre of thickness, the PFC2D unit
+    area = 3.141592653589793 * bar ** 2 / 4
+    d = body.derived(0.15, t)
+    assert d["axial_stiffness_EA_N"] == pytest.approx(200e9 * area / s, rel=1e-9)
+    assert d["bond_tensile_force_N"] == pytest.approx(420e6 * area / s, rel=1e-9)
+    # mass per metre of bolt: the bars' 7850 kg/m^3 * A / s
+    assert d["ball_mass_kg"] / 0.3 == pytest.approx(7850 * area / s, rel=1e-9)
+    with pytest.raises(ValueError, match="bar_diameter_m.*m"):
+        BoltBodyParameters.from_steel(0.0)

@@ -77,8 +77,7 @@ def test_bonded_block_is_at_rest():
     O.reset()
     ids = rock.add_bonded_rock(p, cpm)
     O.engines = scene.planar_engines(interaction_radius_factor=rock.bonding_radius_factor(p))
-    rock.set_timestep()
-    n_bonds = rock.bond()
+    n_bonds = rock.bond_and_set_timestep()["bonds"]
     # Same neighbourhood as the generator's: as many bonds as its neighbour pairs.
     assert n_bonds == len(p.neighbour_pairs())
     before = np.array([O.bodies[i].state.pos for i in ids])

@@ -1,0 +1,25 @@
+# The tunnel study (yade_scripts/tunnel, studies/tunnel). Included by the main Makefile.
+# Each table row is one yade-batch job; a case stored and up to date is skipped by the
+# study itself (tools/stale.py's rule), so an interrupted `make tunnel` resumes.
+TUNNEL_TABLES := $(wildcard studies/tunnel/*.table)
+TUNNEL_STUDIES := $(filter-out grc_check,$(basename $(notdir $(TUNNEL_TABLES))))
+
+.PHONY: tunnel tunnel-cases grc-check
+
+tunnel: results/tunnel/summary.csv results/tunnel/grc_check.csv
+
+results/tunnel/summary.csv: studies/tunnel/tunnel.py $(TUNNEL_TABLES) data/materials/tunnel_rock.json \
+                            $(PKG_SOURCES) | engines
+	@mkdir -p results/tunnel/raw
+	@for s in $(TUNNEL_STUDIES); do \
+	    yade-batch -j2 --job-threads=1 --log "results/tunnel/raw/batch.$$s.@.log" \
+	        studies/tunnel/$$s.table studies/tunnel/tunnel.py || exit 1; done
+	$(YADE) -n -j1 -x studies/tunnel/tunnel.py collect
+
+grc-check: results/tunnel/grc_check.csv
+results/tunnel/grc_check.csv: studies/tunnel/grc_check.py studies/tunnel/grc_check.table \
+                              data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	@mkdir -p results/tunnel/raw
+	yade-batch -j2 --job-threads=1 --log 'results/tunnel/raw/batch.grc.@.log' \
+	    studies/tunnel/grc_check.table studies/tunnel/grc_check.py
+	$(YADE) -n -j1 -x studies/tunnel/grc_check.py collect

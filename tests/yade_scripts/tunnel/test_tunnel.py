@@ -1,0 +1,125 @@
+"""The tunnel scene, reduced (80 m domain, 2 m particles, a 16 m tunnel 24 m deep, short
+stages): the physics the full study (make tunnel) rests on."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from yade_scripts.common.equilibrium import EquilibriumCriterion
+from yade_scripts.rock.materials import load_material
+from yade_scripts.tunnel import closed_form
+from yade_scripts.tunnel.parameters import BoltPattern, StageControl, TunnelCase, TunnelGeometry
+from yade_scripts.tunnel.run import run_case
+
+GEOMETRY = TunnelGeometry(domain_width_m=80.0, domain_depth_m=80.0, tunnel_diameter_m=16.0,
+                          overburden_m=24.0, mean_diameter_m=2.0, seed=1)
+CONTROL = StageControl(release_time_per_unit_s=8.0,
+                       geostatic=EquilibriumCriterion(1e-3, 500, 2000, 40000),
+                       stage_equilibrium=EquilibriumCriterion(1e-2, 500, 0, 10000),
+                       final_equilibrium=EquilibriumCriterion(1e-3, 500, 500, 20000))
+BOLTS = BoltPattern(count=5, length_m=5.0)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def private_cache(tmp_path_factory):
+    mp = pytest.MonkeyPatch()
+    mp.setenv("ROCKBOLT_CACHE", str(tmp_path_factory.mktemp("cache")))
+    yield
+    mp.undo()
+
+
+def run(**changes):
+    from yade import O
+    case = TunnelCase(geometry=GEOMETRY, control=CONTROL, name="reduced").replace(**changes)
+    result = run_case(case)
+    O.reset()
+    return result
+
+
+@pytest.fixture(scope="module")
+def unsupported():
+    return run(bolts=None)
+
+
+@pytest.fixture(scope="module")
+def bolted():
+    return run(bolts=BOLTS)
+
+
+def test_geostatic_vertical_stress_is_the_weight_of_the_rock_above(unsupported):
+    g = unsupported.ground
+    # Measured from the contact forces across a line at mid-depth, against rho g h.
+    assert g["sigma_v_mid_over_rho_g_h"] == pytest.approx(1.0, abs=0.10)
+    for row in g["profile"]:
+        assert row["sigma_v_Pa"] == pytest.approx(row["rho_g_h_Pa"], rel=0.10)
+    # K0 of a laterally confined elastic slab, nu_2D / 1 = nu_2D of the rock (0.21), within
+    # the packing's anisotropy: reported, and physically bounded.
+    assert 0.1 < g["K0_mid_depth"] < 0.5
+
+
+def test_release_moves_the_crown_inwards_monotonically(unsupported):
+    crown = np.array([r["crown_inward_m"] for r in unsupported.release_curve])
+    lam = np.array([r["lambda"] for r in unsupported.release_curve])
+    assert np.all(np.diff(lam) >= 0) and lam[-1] == 1.0
+    assert crown[-1] > 0.01  # the crown moved inwards by centimetres
+    # Monotonic within the ringing of one record: no step back beyond 2% of the final value.
+    assert np.all(np.diff(crown) > -0.02 * crown[-1])
+
+
+def test_bolts_carry_tension_after_installation(bolted):
+    tensions = [b["max_tension_N"] for b in bolted.bolts]
+    assert len(tensions) == BOLTS.count
+    assert max(tensions) > 0.0
+    assert sum(t > 0 for t in tensions) >= 3
+    # The interface slips: the bolt moves relative to the rock somewhere along it.
+    assert max(np.abs(b["slip_m"]).max() for b in bolted.bolts if len(b["slip_m"])) > 0.0
+
+
+def test_bolting_reduces_the_crown_displacement(unsupported, bolted):
+    """Bolted, the crown moves less; unsupported, it moves more or falls in (its sector's
+    particles broke away: no wall left to measure there)."""
+    b, u = bolted.summary, unsupported.summary
+    assert b["crown_fallen_particles"] <= u["crown_fallen_particles"]
+    assert np.isfinite(b["crown_inward_m"])
+    if u["crown_fallen_particles"] == 0:
+        assert b["crown_inward_m"] < u["crown_inward_m"]
+    assert b["fallen_particles"] <= u["fallen_particles"]
+
+
+def test_reduced_closed_form_case_lands_near_the_analytic_convergence():
+    """Hydrostatic p0 = 0.6 MPa, no gravity: the DEM convergence at full release within
+    30% of Salencon / Duncan Fama for the material's calibrated E, nu, c, phi."""
+    p0 = 0.6e6
+    result = run(bolts=None, gravity_m_per_s2=0.0, hydrostatic_stress_Pa=p0)
+    analytic = closed_form.from_material(load_material("tunnel_rock"), p0,
+                                         GEOMETRY.radius_m).convergence_m(0.0)
+    dem = result.grc_points[-1]["mean_inward_m"]
+    assert result.grc_points[-1]["lambda"] == 1.0
+    assert dem == pytest.approx(analytic, rel=0.30)
+    # The curve is a ground reaction curve: convergence grows as the support pressure falls.
+    u = [p["mean_inward_m"] for p in result.grc_points]
+    assert all(b > a for a, b in zip(u[:-1], u[1:]))
+
+
+def test_excavation_replaces_the_removed_particles_loads_exactly():
+    """At lambda = 0 the perimeter carries what the removed particles pushed on it: the
+    scene's unbalanced force is what it was before the excavation."""
+    from yade import O
+    from yade_scripts.common.equilibrium import movable, unbalanced_force_ratio
+    from yade_scripts.tunnel import excavation, ground
+    case = TunnelCase(geometry=GEOMETRY, control=CONTROL, bolts=None, name="reduced")
+    g = ground.ground(case)
+    O.step()
+    before = unbalanced_force_ratio(movable(g.rock_ids))
+    opening = excavation.excavate(case, g)
+    O.step()
+    after = unbalanced_force_ratio(movable(opening.rock_ids))
+    assert after < max(10 * before, 1e-3)
+    # Released loads point into the rock from the opening on average (compression).
+    c = np.asarray(opening.centre)
+    radial = opening.perimeter_xy0 - c
+    radial /= np.linalg.norm(radial, axis=1)[:, None]
+    assert np.mean(np.sum(opening.released_force_N * radial, axis=1)) > 0
+    with pytest.raises(ValueError, match="lambda"):
+        opening.set_release(1.5)
+    O.reset()

@@ -1,0 +1,163 @@
+"""Stage 2: the excavation, by staged stress release (the convergence-confinement method).
+
+The particles whose centres lie inside the tunnel circle are removed. What each of them
+pushed on its neighbours (the contact force and its moment about the neighbour's centre,
+read from the interaction before removal) is replaced by a permanent force and torque on
+that neighbour, so that at release lambda = 0 nothing has changed; the perimeter loads are
+then scaled by (1 - lambda) as lambda goes from 0 to 1: the fictitious support pressure
+of the convergence-confinement method, p_i = (1 - lambda) p_0. YADE's convention: an
+interaction's ``normalForce + shearForce`` is the force on its body ``id2``
+(tests/yade_scripts/tunnel/test_excavation.py checks it).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .parameters import TunnelCase
+
+
+@dataclass
+class Opening:
+    """The tunnel in O: centre (m), radius (m), the removed ids, the perimeter particles
+    with their released loads, and the positions at excavation (lambda = 0)."""
+    centre: tuple
+    radius_m: float
+    removed_ids: list
+    perimeter_ids: np.ndarray
+    released_force_N: np.ndarray      # (n, 2), on the perimeter particles at lambda = 0
+    released_torque_Nm: np.ndarray    # (n,), about +z
+    rock_ids: np.ndarray               # the rock left
+    rock_xy0: np.ndarray               # their positions at excavation (m)
+    lam: float = 0.0
+    history: list = field(default_factory=list)   # (lambda, crown, mean inward) records
+    free_body: bool = False
+    """True for the hydrostatic check, held on two sides only (``ground.roller_sides``):
+    the opening's neighbourhood then also translates a little towards them, and
+    displacements are taken relative to the perimeter's mean translation (a uniform
+    convergence has none)."""
+
+    @property
+    def perimeter_xy0(self) -> np.ndarray:
+        index = {int(i): k for k, i in enumerate(self.rock_ids)}
+        return self.rock_xy0[[index[int(i)] for i in self.perimeter_ids]]
+
+    def perimeter_angles_deg(self) -> np.ndarray:
+        d = self.perimeter_xy0 - np.asarray(self.centre)
+        return np.degrees(np.arctan2(d[:, 1], d[:, 0])) % 360.0
+
+    def set_release(self, lam: float):
+        """Perimeter loads at release lam (-): (1 - lam) times those at excavation."""
+        from yade import O
+        if not 0.0 <= lam <= 1.0:
+            raise ValueError(f"release lambda must be in [0, 1] (-), got {lam!r}")
+        self.lam = float(lam)
+        keep = 1.0 - self.lam
+        for i, f, t in zip(self.perimeter_ids, self.released_force_N, self.released_torque_Nm):
+            O.forces.setPermF(int(i), (keep * f[0], keep * f[1], 0.0))
+            O.forces.setPermT(int(i), (0.0, 0.0, keep * t))
+
+
+def tunnel_centre(case: TunnelCase, surface_y_m: float) -> tuple:
+    """(x, y) of the tunnel centre (m): the overburden below the settled surface, or the
+    domain's centre for the hydrostatic check."""
+    g = case.geometry
+    if case.hydrostatic_stress_Pa is not None:
+        return (0.5 * g.domain_width_m, 0.5 * g.domain_depth_m)
+    return (0.5 * g.domain_width_m, surface_y_m - g.overburden_m - g.radius_m)
+
+
+def excavate(case: TunnelCase, ground) -> Opening:
+    """Remove the particles inside the circle; put their loads on the perimeter."""
+    from yade import O
+    g = case.geometry
+    centre = tunnel_centre(case, ground.surface_y_m)
+    if centre[1] - g.radius_m < g.tunnel_diameter_m:
+        raise ValueError(f"overburden_m {g.overburden_m} m puts the invert less than one "
+                         f"tunnel diameter above the base: the tunnel does not fit")
+    cx, cy = centre
+    inside = set()
+    for i in ground.rock_ids:
+        p = O.bodies[int(i)].state.pos
+        if math.hypot(p[0] - cx, p[1] - cy) < g.radius_m:
+            inside.add(int(i))
+    if not inside:
+        raise ValueError("no particle lies inside the tunnel: check tunnel_diameter_m (m)")
+    loads = {}
+    for inside_id in inside:
+        for inter in O.interactions.withBody(inside_id):
+            if not inter.isReal:
+                continue
+            other = inter.id2 if inter.id1 == inside_id else inter.id1
+            if other in inside:
+                continue
+            f12 = inter.phys.normalForce + inter.phys.shearForce   # on id2
+            f = f12 if other == inter.id2 else -f12
+            arm = inter.geom.contactPoint - O.bodies[other].state.pos
+            torque = arm[0] * f[1] - arm[1] * f[0]
+            fx, fy, tz = loads.get(other, (0.0, 0.0, 0.0))
+            loads[other] = (fx + f[0], fy + f[1], tz + torque)
+    for i in inside:
+        O.bodies.erase(i)
+    perimeter = np.array(sorted(loads), dtype=np.int64)
+    rock = np.array([int(i) for i in ground.rock_ids if int(i) not in inside], dtype=np.int64)
+    xy0 = np.array([[O.bodies[int(i)].state.pos[0], O.bodies[int(i)].state.pos[1]]
+                    for i in rock])
+    opening = Opening(centre, g.radius_m, sorted(inside), perimeter,
+                      np.array([loads[i][:2] for i in perimeter]),
+                      np.array([loads[i][2] for i in perimeter]), rock, xy0,
+                      free_body=case.hydrostatic_stress_Pa is not None)
+    opening.set_release(0.0)
+    return opening
+
+
+def inward_displacement_m(opening: Opening) -> np.ndarray:
+    """Inward (towards the centre) displacement of each perimeter particle since the
+    excavation (m)."""
+    from yade import O
+    c = np.asarray(opening.centre)
+    xy0 = opening.perimeter_xy0
+    now = np.array([[O.bodies[int(i)].state.pos[0], O.bodies[int(i)].state.pos[1]]
+                    for i in opening.perimeter_ids])
+    radial = (xy0 - c) / np.linalg.norm(xy0 - c, axis=1)[:, None]
+    d = now - xy0
+    if opening.free_body:
+        d = d - d.mean(axis=0)   # a uniform convergence has no mean translation
+    return -np.sum(d * radial, axis=1)
+
+
+def crown_and_mean_inward_m(opening: Opening, window_deg: float = 15.0) -> tuple:
+    """(crown, mean) inward displacement (m): the crown is the mean over the perimeter
+    particles within window_deg of 90 deg."""
+    u = inward_displacement_m(opening)
+    a = opening.perimeter_angles_deg()
+    crown = np.abs(a - 90.0) <= window_deg
+    return float(np.mean(u[crown])) if crown.any() else float("nan"), float(np.mean(u))
+
+
+def release(opening: Opening, lam_to: float, time_per_unit_s: float, record_every: int,
+            watch=None, progress=None, stage="release", on_record=None):
+    """Ramp lambda from its value to lam_to at time_per_unit_s seconds per unit of lambda
+    (at the current O.dt), in chunks of record_every steps; each chunk ends with a record
+    (lambda, crown and mean inward displacement). Returns the steps run."""
+    from yade import O
+    lam0 = opening.lam
+    total = max(1, int(round(abs(lam_to - lam0) * time_per_unit_s / O.dt)))
+    done = 0
+    while done < total:
+        chunk = min(record_every, total - done)
+        done += chunk
+        opening.set_release(lam0 + (lam_to - lam0) * done / total)
+        O.run(chunk, True)
+        if watch is not None:
+            watch.raise_if_tripped()
+        crown, mean = crown_and_mean_inward_m(opening)
+        opening.history.append((opening.lam, crown, mean, int(O.iter)))
+        if on_record is not None:
+            on_record()
+        if progress is not None:
+            progress.update(stage, done, total, f"lambda {opening.lam:.3f}, crown inward "
+                            f"{crown:.4f} m")
+    return total
