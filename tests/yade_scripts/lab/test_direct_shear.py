@@ -49,3 +49,5 @@ def test_bad_input_is_refused_before_anything_runs():
         DirectShearTest(shear_velocity_m_per_s=-1.0)
     with pytest.raises(ValueError, match="seeds"):
         DirectShearTest(seeds=(1,))
+    with pytest.raises(ValueError, match="crack_every_steps.*steps"):
+        DirectShearTest(crack_every_steps=0)

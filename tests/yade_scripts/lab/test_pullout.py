@@ -62,3 +62,8 @@ def test_bad_input_is_refused_before_anything_runs():
         PullOutTest(plate_clear_radius_m=0.5, width_m=0.8)
     with pytest.raises(ValueError, match="confining_stress_Pa"):
         PullOutTest(confining_stress_Pa=-1e6)
+    # Zero would divide the crack-snapshot period by zero deep in the run.
+    with pytest.raises(ValueError, match="crack_every_steps.*steps"):
+        PullOutTest(crack_every_steps=0)
+    with pytest.raises(ValueError, match="record_every_steps"):
+        PullOutTest(record_every_steps=0)

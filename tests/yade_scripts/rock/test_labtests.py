@@ -122,3 +122,20 @@ def test_mean_rate_check_reports_the_mean_and_the_worst_packing(monkeypatch):
     assert c["packings"] == 2 and len(calls) == 4
     labtests.mean_rate_check(["a"], None, loading, bases=[fake_run_test("a", None, loading)])
     assert len(calls) == 6  # one base made here, one half-rate run
+
+
+def test_mohr_coulomb_fit_refuses_peaks_that_do_not_rise():
+    with pytest.raises(ValueError, match="do not rise with the confinement"):
+        labtests.mohr_coulomb_fit([0.0, 1e5, 2e5], [3e5, 3.1e5, 3.05e5])
+
+
+def test_a_test_that_cannot_reach_its_end_stops_with_an_error(block, monkeypatch):
+    """Every run is bounded: a test whose platens cannot move (their velocity vectors
+    replaced by zero) ends at its step bound with an error, instead of running on."""
+    import yade
+    from yade import O
+    zero = yade.Vector3(0, 0, 0)
+    monkeypatch.setattr(yade, "Vector3", lambda *args: zero)
+    with pytest.raises(RuntimeError, match="did not reach its end"):
+        labtests.run_test(block, CPM, LoadingSpec(strain_per_step=1e-6, max_strain=2e-4))
+    O.reset()

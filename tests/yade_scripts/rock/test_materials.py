@@ -146,3 +146,27 @@ def test_mohr_coulomb_of_a_multi_seed_evaluation_is_fitted_to_the_mean_peaks(mon
     one = calibrate.evaluate(dc.replace(case, mohr_coulomb_on_all_seeds=False), None,
                              [1, 2, 3], mohr_coulomb=True)
     assert one.props["cohesion"] == pytest.approx(c * ucs[1] / np.mean(list(ucs.values())))
+
+
+def test_start_rule_uses_a_stored_calibration_only_if_made_with_the_case_protocol(tmp_path):
+    """make calibrate repeats what was done: a stored file made with another protocol (an
+    older packing generator, other confining stresses) is not a valid start."""
+    import dataclasses as dc
+    from yade_scripts.rock import calibration
+    from yade_scripts.rock.materials import CalibratedMaterial, save_material
+    case = calibration.CASES["concrete_shear"]
+    stored_cpm = case.start.replace(young_Pa=1.1 * case.start.young_Pa)
+    def store(key):
+        save_material(CalibratedMaterial(name=case.name, cpm=stored_cpm,
+                                         mean_diameter_m=case.mean_diameter_m,
+                                         size_ratio=case.size_ratio,
+                                         provenance={"parameters": {"protocol_key": key}}),
+                      tmp_path)
+    store("another protocol")
+    cpm, source = calibration.start_params(case, tmp_path)
+    assert cpm == case.start and "Case.start" in source
+    store(case.protocol_key())
+    cpm, source = calibration.start_params(case, tmp_path)
+    assert cpm == stored_cpm and case.protocol_key() in source
+    # The protocol key follows what decides an evaluation.
+    assert dc.replace(case, confining_Pa=(1e6,)).protocol_key() != case.protocol_key()

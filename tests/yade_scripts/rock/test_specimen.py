@@ -101,3 +101,27 @@ def test_specimen_size_summary_picks_widths_by_both_rules():
     assert s["width_within_standard_error"] == 30     # se 0.577 MPa each: 0.816 combined
     assert s["rel_diff_to_largest"]["10"] == pytest.approx(-0.25)
     assert s["standard_error_ucs_Pa"]["20"] == pytest.approx(1e6 / 3 ** 0.5)
+
+
+def test_same_packing_without_simd_and_with_another_blas_kernel(tmp_path):
+    """The generator's arithmetic does not depend on the CPU: numpy's SIMD dispatch off
+    and OpenBLAS's kernel of another CPU family give the same bits (what another x86-64
+    machine would run)."""
+    import os
+    import subprocess
+    import sys
+    code = ("import sys; sys.path.insert(0, %r)\n"
+            "from yade_scripts.rock.specimen import SpecimenSpec, generate_packing\n"
+            "p = generate_packing(SpecimenSpec(**%r), use_cache=False)\n"
+            "print(p.content_hash(), p.count)\n") % (os.getcwd(), SMALL)
+    here = generate_packing(SpecimenSpec(**SMALL), use_cache=False)
+    env = dict(os.environ, NPY_DISABLE_CPU_FEATURES="AVX512F AVX512CD AVX512_SKX AVX512_CLX "
+               "AVX512_CNL AVX512_ICL AVX2 FMA3 F16C AVX", OPENBLAS_CORETYPE="Haswell")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == [here.content_hash(), str(here.count)]
+
+
+def test_a_packing_that_does_not_come_to_rest_is_an_error():
+    with pytest.raises(specimen.PackingNotConverged, match="max_iterations"):
+        generate_packing(SpecimenSpec(**dict(SMALL, max_iterations=50)), use_cache=False)

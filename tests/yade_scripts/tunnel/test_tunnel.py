@@ -123,3 +123,24 @@ def test_excavation_replaces_the_removed_particles_loads_exactly():
     with pytest.raises(ValueError, match="lambda"):
         opening.set_release(1.5)
     O.reset()
+
+
+def test_a_case_is_stored_and_drawn(bolted, unsupported, tmp_path):
+    """The stored case (small JSON, heavy arrays apart) round-trips and the per-case and
+    per-study figures are drawn from it."""
+    from yade_scripts.tunnel import figures, study
+    rows = []
+    for result, support in ((bolted, "bolts"), (unsupported, "none")):
+        row = {"study": "support", "support": support, "seed": 1}
+        data = study.save_result(result, row, directory=tmp_path, raw_directory=tmp_path)
+        back = study.load_result(result.case.name, tmp_path)
+        assert back["summary"]["max_inward_m"] == pytest.approx(
+            result.summary["max_inward_m"])
+        assert back["inputs"] and back["packing_hash"] == result.ground["packing_hash"]
+        raw = np.load(tmp_path / f"{result.case.name}.npz")
+        assert raw["field_x0_m"].size == result.field["x0_m"].size
+        figures.case_figures(back, raw, tmp_path)
+        rows.append((support, [back]))
+    figures.study_figure("support", "support", "", {"": rows}, tmp_path / "support.png")
+    pngs = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert "support.png" in pngs and len(pngs) == 5
