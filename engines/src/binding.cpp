@@ -148,19 +148,20 @@ PYBIND11_MODULE(_pim, m) {
     m.doc() = "PIM bolt-rock interface law (C++17 core in engines/include/pim).";
 
     py::class_<InterfaceParameters>(m, "InterfaceParameters")
-        .def(py::init([](double kn, double ks, double mu, double c, bool brittle) {
-                 InterfaceParameters p{kn, ks, mu, c, brittle};
+        .def(py::init([](double kn, double ks, double mu, double c, bool brittle, double psi) {
+                 InterfaceParameters p{kn, ks, mu, c, brittle, psi};
                  p.validate();
                  return p;
              }),
              py::arg("normal_stiffness"), py::arg("shear_stiffness"),
              py::arg("friction_coefficient"), py::arg("cohesion"),
-             py::arg("cohesion_breaks_on_slip") = false)
+             py::arg("cohesion_breaks_on_slip") = false, py::arg("dilation_angle_deg") = 0.0)
         .def_readonly("normal_stiffness", &InterfaceParameters::normal_stiffness)
         .def_readonly("shear_stiffness", &InterfaceParameters::shear_stiffness)
         .def_readonly("friction_coefficient", &InterfaceParameters::friction_coefficient)
         .def_readonly("cohesion", &InterfaceParameters::cohesion)
-        .def_readonly("cohesion_breaks_on_slip", &InterfaceParameters::cohesion_breaks_on_slip);
+        .def_readonly("cohesion_breaks_on_slip", &InterfaceParameters::cohesion_breaks_on_slip)
+        .def_readonly("dilation_angle_deg", &InterfaceParameters::dilation_angle_deg);
 
     py::class_<Corrections>(m, "Corrections")
         .def(py::init<bool, bool, bool, bool, bool, bool>(),

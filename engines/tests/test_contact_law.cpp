@@ -1,4 +1,6 @@
 // Single-contact load paths of the interface law (contact_law.hpp).
+#include <string>
+
 #include "check.hpp"
 #include "pim/contact_law.hpp"
 
@@ -126,7 +128,43 @@ static void validation_names_parameter_and_unit() {
     CHECK(threw);
 }
 
+// Dilation (PFC smooth joint): each step of slip adds k_n A tan(psi) slip to the normal
+// force; sticking adds nothing; psi = 0 is the plain law to the last bit.
+static void dilation_raises_the_normal_force_while_slipping() {
+    InterfaceParameters p{2e8, 1e8, 0.5, 0.0};
+    p.dilation_angle_deg = 10.0;
+    InterfaceParameters plain = p;
+    plain.dilation_angle_deg = 0.0;
+    const double area = 0.5;
+    ContactForce c, d;
+    update_contact(c, p, area, 1e-4, {});
+    update_contact(d, plain, area, 1e-4, {});
+    CHECK_NEAR(c.normal_force, 2e8 * area * 1e-4, 1e-12);   // 1e4 N, no slip yet
+    // A shear step below the limit (mu F_n = 5e3 N): stick, no dilation.
+    update_contact(c, p, area, 0.0, {-5e-5, 0.0, 0.0});
+    CHECK(!c.slipping);
+    CHECK_NEAR(c.normal_force, 1e4, 1e-12);
+    // Past the limit: trial 1e8 * 0.5 * 2e-4 = 1e4 N against 5e3 N, slip = 5e3 / (k_s A).
+    update_contact(c, p, area, 0.0, {-1.5e-4, 0.0, 0.0});
+    update_contact(d, plain, area, 0.0, {-2e-4, 0.0, 0.0});
+    CHECK(c.slipping && d.slipping);
+    const double slip = 5e3 / (1e8 * area);
+    CHECK_NEAR(c.normal_force, 1e4 + 2e8 * area * std::tan(10.0 * kPi / 180.0) * slip, 1e-12);
+    CHECK_NEAR(c.shear_force.x, 5e3, 1e-12);   // the step's limit used the old normal force
+    CHECK(d.normal_force == 1e4);
+    // Bad input names the parameter and its unit.
+    InterfaceParameters bad = p;
+    bad.dilation_angle_deg = 90.0;
+    bool threw = false;
+    try { bad.validate(); } catch (const std::invalid_argument& e) {
+        threw = std::string(e.what()).find("dilation_angle_deg") != std::string::npos &&
+                std::string(e.what()).find("deg") != std::string::npos;
+    }
+    CHECK(threw);
+}
+
 int main() {
+    dilation_raises_the_normal_force_while_slipping();
     elastic_normal_loading_and_unloading();
     elastic_shear_loading_and_unloading();
     slip_at_coulomb_limit_keeps_direction();

@@ -19,6 +19,8 @@ class InterfaceParameters:
     cohesion_breaks_on_slip: brittle cohesion (PFC's bonded smooth joint): a contact loses
         its cohesion when it first slips or opens, and only contacts present when the bolt
         is installed have any. False: Mohr-Coulomb with cohesion kept while slipping.
+    dilation_angle_deg (deg): PFC's smooth-joint dilation: while a contact slips its normal
+        force grows by k_n A tan(psi) times the slip (0: none; engines/include/pim).
     """
 
     normal_stiffness_N_per_m3: float
@@ -26,6 +28,7 @@ class InterfaceParameters:
     friction_coefficient: float
     cohesion_Pa: float = 0.0
     cohesion_breaks_on_slip: bool = False
+    dilation_angle_deg: float = 0.0
 
     def __post_init__(self):
         require_positive("interface normal_stiffness_N_per_m3", self.normal_stiffness_N_per_m3,
@@ -34,6 +37,10 @@ class InterfaceParameters:
                          "N/m^3")
         require_non_negative("interface friction_coefficient", self.friction_coefficient, "(-)")
         require_non_negative("interface cohesion_Pa", self.cohesion_Pa, "Pa")
+        psi = require_non_negative("interface dilation_angle_deg", self.dilation_angle_deg,
+                                   "deg")
+        if psi >= 90.0:
+            raise ValueError(f"interface dilation_angle_deg must be below 90 deg, got {psi!r}")
 
     @classmethod
     def from_table(cls, values: dict) -> "InterfaceParameters":
@@ -57,7 +64,8 @@ class InterfaceParameters:
         return _pim.InterfaceParameters(self.normal_stiffness_N_per_m3,
                                         self.shear_stiffness_N_per_m3,
                                         self.friction_coefficient, self.cohesion_Pa,
-                                        bool(self.cohesion_breaks_on_slip))
+                                        bool(self.cohesion_breaks_on_slip),
+                                        float(self.dilation_angle_deg))
 
 
 @dataclass(frozen=True)

@@ -13,11 +13,14 @@
 // at zero force.
 #pragma once
 #include <algorithm>
+#include <cmath>
 
 #include "pim/parameters.hpp"
 #include "pim/vec.hpp"
 
 namespace pim {
+
+constexpr double kPi = 3.14159265358979323846;
 
 struct ContactForce {
     double normal_force = 0.0;  // N, compression positive, along the interface normal
@@ -97,6 +100,12 @@ inline LawResult update_contact(ContactForce& c, const InterfaceParameters& p, d
         c.slipping = true;
     }
     out.shear_surplus = trial_shear - c.shear_force;
+    // Dilation: the slip of this step is the shear the Coulomb limit removed over k_s A;
+    // the interface opens by tan(psi) times it against the normal spring.
+    if (c.slipping && p.dilation_angle_deg > 0.0) {
+        const double slip = norm(out.shear_surplus) / (p.shear_stiffness * area);
+        c.normal_force += kn_area * std::tan(p.dilation_angle_deg * kPi / 180.0) * slip;
+    }
     return out;
 }
 

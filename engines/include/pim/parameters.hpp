@@ -18,6 +18,11 @@ struct InterfaceParameters {
     // contacts present when the bolt is installed are bonded. false: cohesion is kept while slipping
     // (perfectly plastic Mohr-Coulomb, the law as the paper writes it).
     bool cohesion_breaks_on_slip = false;
+    // Dilation angle psi (deg), PFC's smooth-joint dilation: while a contact slips, its
+    // normal force grows by k_n A tan(psi) times the slip of the step (the interface
+    // opening as rough surfaces ride over each other, against the rock that confines it).
+    // 0: no dilation.
+    double dilation_angle_deg = 0.0;
 
     // Throws std::invalid_argument naming the parameter and its unit.
     void validate() const {
@@ -26,6 +31,8 @@ struct InterfaceParameters {
         require(friction_coefficient >= 0, "friction_coefficient", "-", ">= 0",
                 friction_coefficient);
         require(cohesion >= 0, "cohesion", "Pa", ">= 0", cohesion);
+        require(dilation_angle_deg >= 0 && dilation_angle_deg < 90, "dilation_angle_deg", "deg",
+                "in [0, 90)", dilation_angle_deg);
     }
 
     static void require(bool ok, const char* name, const char* unit, const char* rule,

@@ -13,6 +13,8 @@ from yade_scripts.bolts.interface import Corrections, InterfaceParameters
     ("friction_coefficient", -0.2, "\\(-\\)"),
     ("cohesion_Pa", -1.0, "Pa"),
     ("cohesion_Pa", math.inf, "Pa"),
+    ("dilation_angle_deg", -1.0, "deg"),
+    ("dilation_angle_deg", 90.0, "deg"),
 ])
 def test_bad_interface_parameters_name_parameter_and_unit(field, value, unit):
     good = dict(normal_stiffness_N_per_m3=2e8, shear_stiffness_N_per_m3=9e7,
