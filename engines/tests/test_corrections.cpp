@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "check.hpp"
+#include "pim/correction_steps.hpp"
 #include "pim/corrections.hpp"
 
 using namespace pim;
@@ -162,6 +163,190 @@ static void packing_roughness_gaps_are_shared_openings_are_not() {
     CHECK_NEAR(side[2].area, 0.6, 1e-12);
 }
 
+static Vec3 xy(double x, double y) { return {x, y, 0.0}; }
+
+// Areas of a hand-made row of (arc length, shadow half-length) on a 10 m interface, 1 m thick.
+static std::vector<double> equalized(const std::vector<std::pair<double, double>>& row) {
+    std::vector<ContactForce> f(row.size());
+    std::vector<SideContact> side;
+    for (std::size_t k = 0; k < row.size(); ++k)
+        side.push_back({&f[k], row[k].first, row[k].second, 0, 0, kNormal, false});
+    equalize_areas(side, 10.0, 1.0);
+    std::vector<double> areas;
+    for (auto& c : side) areas.push_back(c.area);
+    return areas;
+}
+
+// The area rule's boundary: a gap up to the two shadows' lengths together, 2 (h1 + h2), is
+// shared at the midpoint of the two positions; a hair wider and each owns its shadow.
+static void area_rule_shares_gaps_up_to_twice_the_two_shadows() {
+    const double hair = 1.0 / (1 << 20);
+    // Two shadows of half-length 0.25 (lengths 0.5 + 0.5): the gap bound is 1.0 m.
+    // The first shadow is [0.75, 1.25]; the second starts at s - 0.25.
+    auto pair_at = [&](double s) { return equalized({{1.0, 0.25}, {s, 0.25}}); };
+    std::vector<double> a = pair_at(2.5);  // gap exactly 1.0: shared, boundary at 1.75
+    CHECK_NEAR(a[0], 1.0, 1e-15);
+    CHECK_NEAR(a[1], 1.0, 1e-15);
+    a = pair_at(2.5 - hair);  // a hair below: shared
+    CHECK_NEAR(a[0], 1.0 - 0.5 * hair, 1e-15);
+    CHECK_NEAR(a[1], 1.0 - 0.5 * hair, 1e-15);
+    a = pair_at(2.5 + hair);  // a hair above: an opening
+    CHECK_NEAR(a[0], 0.5, 1e-15);
+    CHECK_NEAR(a[1], 0.5, 1e-15);
+    a = pair_at(2.25);  // gap 0.75, between one and two shadows' lengths: shared at 1.625
+    CHECK_NEAR(a[0], 0.875, 1e-15);
+    CHECK_NEAR(a[1], 0.875, 1e-15);
+    // Unequal shadows, 0.5 and 1.0 m long: the bound is 1.5 m, whichever comes first.
+    a = equalized({{1.0, 0.25}, {3.25, 0.5}});  // gap [1.25, 2.75] exactly 1.5: shared
+    CHECK_NEAR(a[0], 1.375, 1e-15);             // [0.75, 2.125]
+    CHECK_NEAR(a[1], 1.625, 1e-15);             // [2.125, 3.75]
+    a = equalized({{1.0, 0.25}, {3.25 + hair, 0.5}});
+    CHECK_NEAR(a[0], 0.5, 1e-15);
+    CHECK_NEAR(a[1], 1.0, 1e-15);
+    a = equalized({{1.0, 0.5}, {3.25, 0.25}});  // gap [1.5, 3.0] exactly 1.5: shared
+    CHECK_NEAR(a[0], 1.625, 1e-15);             // [0.5, 2.125]
+    CHECK_NEAR(a[1], 1.375, 1e-15);             // [2.125, 3.5]
+    a = equalized({{1.0, 0.5}, {3.25 + hair, 0.25}});
+    CHECK_NEAR(a[0], 1.0, 1e-15);
+    CHECK_NEAR(a[1], 0.5, 1e-15);
+}
+
+// A new contact that takes normal force is closed: whatever opening its force remembers is
+// cleared, so it carries that force at once and the next closure adds k_n A du to it.
+static void new_contact_taking_normal_force_forgets_its_gap() {
+    Row row({0.5, 1.5, 2.5});
+    row.forces[0].normal_force = 100.0;
+    row.forces[2].normal_force = 300.0;
+    row.side[1].is_new = true;
+    row.side[1].area = 0.5;
+    row.forces[1].gap = 1e-3;  // a remembered opening of 1 mm
+    share_with_new_contacts(row.side, false, true, kParams);
+    ContactForce& fresh = row.forces[1];
+    CHECK_NEAR(fresh.normal_force, 80.0, 1e-12);  // 0.5 / 2.5 of 400 N
+    CHECK(fresh.gap == 0.0);
+    update_contact(fresh, kParams, 0.5, 0.0, xy(1e-7, 0.0));  // no closure: keeps its 80 N
+    CHECK_NEAR(fresh.normal_force, 80.0, 1e-12);
+    CHECK_VEC_NEAR(fresh.shear_force, xy(-kParams.shear_stiffness * 0.5 * 1e-7, 0.0), 1e-12);
+    update_contact(fresh, kParams, 0.5, 1e-6, {});
+    CHECK_NEAR(fresh.normal_force, 80.0 + kParams.normal_stiffness * 0.5 * 1e-6, 1e-12);
+}
+
+// Shear force compensation when the newcomer cannot hold its share: it takes up to its own
+// limit, the donors keep the rest (each scaled alike), and the face's total is unchanged.
+// Donors and newcomer on different planes: the newcomer's share is in its own plane.
+static void newcomer_at_its_limit_leaves_the_rest_with_the_donors() {
+    const Vec3 n = xy(-0.6, 0.8), t = xy(0.8, 0.6);  // a tilted face
+    for (double newcomer_normal : {20.0, 0.0}) {
+        Row row({0.5, 1.5, 2.5});
+        for (auto& c : row.side) c.normal = n;
+        row.forces[0].normal_force = 100.0, row.forces[0].shear_force = 40.0 * t;
+        row.forces[2].normal_force = 300.0, row.forces[2].shear_force = 20.0 * t;
+        row.side[1].is_new = true;
+        row.side[1].area = 0.5;
+        row.forces[1].normal_force = newcomer_normal;  // limit 0.5 * 20 = 10 N (or 0)
+        share_with_new_contacts(row.side, true, false, kParams);
+        // Its share, 0.5 / 2.5 of 60 N = 12 N, capped at its limit; the donors give only that.
+        const double taken = 0.5 * newcomer_normal, given = taken / 60.0;
+        CHECK_VEC_NEAR(row.forces[1].shear_force, taken * t, 1e-12);
+        CHECK_VEC_NEAR(row.forces[0].shear_force, 40.0 * (1.0 - given) * t, 1e-12);
+        CHECK_VEC_NEAR(row.forces[2].shear_force, 20.0 * (1.0 - given) * t, 1e-12);
+        CHECK(row.forces[1].slipping);  // at its limit (0 N when it carries no normal force)
+    }
+    // Donors on a face along x (normal y), the newcomer on the tilted plane: it takes 0.2 of
+    // the donors' shear projected into its plane, (60, 0) -> 48 t.
+    Row bent({0.5, 1.5, 2.5});
+    bent.forces[0].normal_force = 100.0, bent.forces[0].shear_force = xy(40.0, 0.0);
+    bent.forces[2].normal_force = 300.0, bent.forces[2].shear_force = xy(20.0, 0.0);
+    bent.side[1].is_new = true;
+    bent.side[1].area = 0.5;
+    bent.side[1].normal = n;
+    bent.forces[1].normal_force = 100.0;  // limit 50 N: room for it all
+    share_with_new_contacts(bent.side, true, false, kParams);
+    CHECK_VEC_NEAR(bent.forces[1].shear_force, 0.2 * 48.0 * t, 1e-12);
+    CHECK_VEC_NEAR(bent.forces[0].shear_force, xy(32.0, 0.0), 1e-12);
+    CHECK_VEC_NEAR(bent.forces[2].shear_force, xy(16.0, 0.0), 1e-12);
+}
+
+// The suffix rows of the correction table, run as the driver runs them on one face.
+struct Face {
+    std::vector<ContactForce> forces;
+    std::vector<EndedContact> ended;
+    InterfaceParameters params;
+    SideStep step;
+    Face(InterfaceParameters p, const std::vector<double>& s, Vec3 normal)
+        : forces(s.size()), params(p) {
+        for (std::size_t k = 0; k < s.size(); ++k)
+            step.view.push_back({&forces[k], s[k], 0.5, 1.0, 1.0, normal, false});
+        step.surplus.assign(s.size(), Vec3{});
+        step.ended = &ended;
+        step.params = &params;
+        step.interface_length = 10.0;
+        step.slab_thickness = 1.0;
+    }
+    void run_suffix(const Corrections& c) {
+        for (const CorrectionStep& row : kCorrectionSteps)
+            if (row.stage == Stage::suffix && row.enabled(c)) row.apply(step, c);
+    }
+};
+
+// After force has moved to a newcomer, every contact is back within its Coulomb limit: a
+// donor that gave normal force (and so strength) but kept more shear than its new limit is
+// capped along its own direction and marked slipping; a contact that slipped in the law
+// stays marked; one within its limit is untouched.
+static void suffix_rows_leave_every_contact_within_its_limit() {
+    const Vec3 n = xy(-0.6, 0.8), t = xy(0.8, 0.6);
+    {   // Normal force redistribution alone (the shear stays with the donors).
+        Corrections c;
+        c.shear_force_compensation = false;
+        Face face(kParams, {0.5, 1.5, 2.5, 5.5}, n);  // mu 0.5, no cohesion
+        auto& f = face.forces;
+        face.step.view[1].is_new = true;
+        f[0].normal_force = 300.0, f[0].shear_force = 150.0 * t;  // at its limit
+        f[2].normal_force = 100.0, f[2].shear_force = 20.0 * t;   // well within
+        f[3].normal_force = 100.0, f[3].shear_force = 50.0 * t, f[3].slipping = true;  // far
+        face.run_suffix(c);
+        CHECK_NEAR(f[1].normal_force, 400.0 / 3.0, 1e-12);
+        CHECK_NEAR(f[0].normal_force, 200.0, 1e-12);
+        CHECK_NEAR(f[2].normal_force, 200.0 / 3.0, 1e-12);
+        CHECK_VEC_NEAR(f[1].shear_force, xy(0.0, 0.0), 0.0);
+        CHECK_VEC_NEAR(f[0].shear_force, 100.0 * t, 1e-12);  // capped at 0.5 * 200 N
+        CHECK(f[0].slipping);
+        CHECK_VEC_NEAR(f[2].shear_force, 20.0 * t, 1e-12);   // limit 33.3 N: untouched
+        CHECK(!f[2].slipping);
+        CHECK_VEC_NEAR(f[3].shear_force, 50.0 * t, 1e-12);   // not a donor: untouched,
+        CHECK(f[3].slipping);                                // still marked slipping
+    }
+    {   // All corrections, brittle cohesion: bonded donors below their limits (99%), a
+        // newcomer arriving after installation (not bonded) that can hold only mu F_n.
+        InterfaceParameters p{2.0e8, 9.0e7, 0.5, 100.0, true};  // c A = 100 N
+        Face face(p, {0.5, 1.5, 2.5}, n);
+        auto& f = face.forces;
+        face.step.view[1].is_new = true;
+        f[1].bonded = false;
+        f[0].normal_force = 300.0, f[0].shear_force = 247.5 * t;  // limit 250 N
+        f[2].normal_force = 100.0, f[2].shear_force = 148.5 * t;  // limit 150 N
+        face.run_suffix(Corrections{});
+        // Normal: a third of 400 N to the newcomer, the donors keep 2/3 of theirs.
+        CHECK_NEAR(f[1].normal_force, 400.0 / 3.0, 1e-12);
+        CHECK_NEAR(f[0].normal_force, 200.0, 1e-12);
+        CHECK_NEAR(f[2].normal_force, 200.0 / 3.0, 1e-12);
+        // Shear: its third of 396 N is 132 N, it holds 0.5 * 400/3 N; the donors give that
+        // much, in proportion: 247.5 and 148.5 N times (1 - (200/3) / 396).
+        const double held = 200.0 / 3.0, keep = 1.0 - held / 396.0;
+        CHECK_VEC_NEAR(f[1].shear_force, held * t, 1e-12);
+        CHECK(f[1].slipping);
+        // The first donor keeps 205.8 N, above its new limit 0.5 * 200 + 100 = 200 N: its
+        // brittle bond breaks, and it is capped at friction alone, 0.5 * 200 N.
+        CHECK(247.5 * keep > 200.0);
+        CHECK_VEC_NEAR(f[0].shear_force, 100.0 * t, 1e-12);
+        CHECK(f[0].slipping && !f[0].bonded);
+        CHECK(f[2].bonded);
+        // The second keeps 123.5 N, within 0.5 * 200/3 + 100 = 133.3 N.
+        CHECK_VEC_NEAR(f[2].shear_force, 148.5 * keep * t, 1e-12);
+        CHECK(!f[2].slipping);
+    }
+}
+
 int main() {
     packing_roughness_gaps_are_shared_openings_are_not();
     areas_sum_to_interface_area_for_any_arrangement();
@@ -170,5 +355,9 @@ int main() {
     new_contact_takes_neighbours_stress_and_total_is_kept();
     ended_contact_normal_force_goes_to_neighbours();
     an_unloaded_neighbour_never_goes_negative();
+    area_rule_shares_gaps_up_to_twice_the_two_shadows();
+    new_contact_taking_normal_force_forgets_its_gap();
+    newcomer_at_its_limit_leaves_the_rest_with_the_donors();
+    suffix_rows_leave_every_contact_within_its_limit();
     TEST_MAIN_END();
 }

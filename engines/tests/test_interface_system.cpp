@@ -1,6 +1,7 @@
 // The whole driver on small hand-made scenes: balance, objectivity, installation, and the
 // macroscopic interface stiffness and strength that the PIM claims.
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@ struct Scene {
     std::vector<std::pair<int, std::size_t>> pairs;
     StepForces last;
     Scene(Corrections c, double thickness) : system(kParams, c, thickness) {}
+    Scene(InterfaceParameters p, Corrections c, double thickness) : system(p, c, thickness) {}
     void add_straight_bolt(Vec3 a, Vec3 b, double radius, int count) {
         const int bolt = system.add_bolt(radius, count);
         for (int i = 0; i < count; ++i) nodes.push_back(a + (double(i) / (count - 1)) * (b - a));
@@ -274,6 +276,301 @@ static void non_finite_positions_are_refused() {
     }
 }
 
+static Vec3 xy(double x, double y) { return {x, y, 0.0}; }
+
+static Vec3 turned(Vec3 v, double angle) {
+    return {std::cos(angle) * v.x - std::sin(angle) * v.y,
+            std::sin(angle) * v.x + std::cos(angle) * v.y, v.z};
+}
+
+static const InterfaceContact& contact_of(const Scene& s, long rock_id) {
+    for (auto& kv : s.system.contacts())
+        if (kv.second.rock_id == rock_id) return kv.second;
+    static InterfaceContact none;
+    CHECK(false && "no contact for this rock");
+    return none;
+}
+
+// Particles on both faces of a bolt along x, pressed and sheared (sticking) in opposite
+// directions on the two faces.
+static Scene two_loaded_faces(Corrections c) {
+    Scene s(c, 0.8);
+    long id = 0;
+    for (int k = 0; k < 12; ++k) s.rocks.push_back({id++, xy(0.5 + 0.8 * k, 0.45), 0.4, 0.0});
+    for (int k = 0; k < 11; ++k) s.rocks.push_back({id++, xy(0.9 + 0.8 * k, -0.47), 0.4, 0.0});
+    s.add_straight_bolt({0.15, 0.0, 0.0}, {9.85, 0.0, 0.0}, 0.15, 33);
+    s.step();
+    for (auto& r : s.rocks) r.position.y += r.position.y > 0 ? -1e-4 : 1e-4;
+    s.step();
+    for (auto& r : s.rocks) r.position.x += r.position.y > 0 ? 2e-5 : -1e-5;
+    s.step();
+    return s;
+}
+
+// A rigid rotation of bolt and rock together turns every force with them: the normal
+// forces are kept, the stored shear forces (and so the forces on the bodies) turn by the
+// angle as vectors, on both faces, with the force on the bolt surface or through the
+// particle's centre (shear stiffness adjustment off or on).
+static void rigid_rotation_turns_every_force_with_the_pair() {
+    for (bool through_centre : {true, false}) {
+        Corrections c;
+        c.shear_stiffness_adjustment = through_centre;
+        Scene s = two_loaded_faces(c);
+        std::map<long, ContactForce> before;
+        std::vector<Vec3> force_before = s.last.rock_force, torque_before = s.last.rock_torque;
+        for (auto& kv : s.system.contacts()) {
+            before[kv.second.rock_id] = kv.second.force;
+            CHECK(norm(kv.second.force.shear_force) > 1e-3 * kv.second.force.normal_force);
+            CHECK(!kv.second.force.slipping);
+        }
+        CHECK(before.size() == s.rocks.size());
+        const Vec3 centre{5.0, 0.3, 0.0};
+        const double step_angle = 0.01;
+        const int steps = 30;
+        for (int i = 0; i < steps; ++i) {
+            for (auto& n : s.nodes) n = centre + turned(n - centre, step_angle);
+            for (auto& r : s.rocks)
+                r.position = centre + turned(r.position - centre, step_angle),
+                r.rotation_increment = step_angle;
+            s.step();
+        }
+        const double angle = steps * step_angle;
+        for (std::size_t k = 0; k < s.rocks.size(); ++k) {
+            const ContactForce& now = contact_of(s, s.rocks[k].id).force;
+            const ContactForce& then = before[s.rocks[k].id];
+            CHECK_NEAR(now.normal_force, then.normal_force, 1e-9);
+            CHECK_VEC_NEAR(now.shear_force, turned(then.shear_force, angle), 1e-8);
+            CHECK_VEC_NEAR(s.last.rock_force[k], turned(force_before[k], angle), 1e-9);
+            CHECK_NEAR(s.last.rock_torque[k].z, torque_before[k].z, 1e-8);
+        }
+    }
+}
+
+// Shear stiffness adjustment off: a particle rolling on the bolt (counter-clockwise, by
+// theta) drags its contact point along the bolt by theta times its lever, towards +x on the
+// upper face and -x on the lower; the spring's force opposes that, and its moment resists the
+// roll on both faces. Adjustment on: no shear force, no moment.
+static void rolling_loads_the_spring_against_the_roll_on_either_face() {
+    for (bool through_centre : {true, false}) {
+        Corrections c;
+        c.shear_stiffness_adjustment = through_centre;
+        Scene s(c, 0.5);
+        const double radius = 0.25, bolt_radius = 0.15, rest = bolt_radius + radius - 0.02;
+        s.rocks.push_back({0, xy(5.0, rest), radius, 0.0});
+        s.rocks.push_back({1, xy(5.0, -rest), radius, 0.0});
+        s.add_straight_bolt({0.15, 0.0, 0.0}, {9.85, 0.0, 0.0}, bolt_radius, 33);
+        s.step();
+        s.rocks[0].position.y -= 1e-4;
+        s.rocks[1].position.y += 1e-4;
+        s.step();
+        const double theta = 1e-4;
+        for (auto& r : s.rocks) r.rotation_increment = theta;
+        s.step();
+        const double lever = rest - 1e-4 - bolt_radius;  // centre to bolt surface
+        for (long id : {0L, 1L}) {
+            const InterfaceContact& contact = contact_of(s, id);
+            const double side = id == 0 ? 1.0 : -1.0;
+            const double fn = kParams.normal_stiffness * contact.area * 1e-4;
+            const double drag = 2.0 * std::sin(0.5 * theta) * lever;  // contact point's travel
+            const double ks_area = kParams.shear_stiffness * contact.area;
+            const double fs = through_centre ? 0.0 : -side * ks_area * drag;
+            CHECK_NEAR(contact.force.normal_force, fn, 1e-9);
+            CHECK_VEC_NEAR(contact.force.shear_force, xy(fs, 0.0), 1e-9);
+            CHECK_VEC_NEAR(s.last.rock_force[id], xy(fs, side * fn), 1e-9);
+            const double moment = through_centre ? 0.0 : -ks_area * drag * lever;
+            CHECK_NEAR(s.last.rock_torque[id].z, moment, 1e-9);
+            if (!through_centre) CHECK(s.last.rock_torque[id].z < 0.0);  // resists the roll
+        }
+    }
+}
+
+// A particle pulled off the bolt (still within reach, so the contact lives on) carries
+// nothing, not even its cohesion, while the gap is open; pressed back, it carries force only
+// once it is past where it left.
+static void a_separated_particle_carries_force_only_after_its_gap_closes() {
+    Scene s(Corrections{}, 0.5);
+    s.rocks.push_back({0, xy(5.0, 0.15 + 0.4 - 0.05), 0.4, 0.0});
+    s.add_straight_bolt({0.15, 0.0, 0.0}, {9.85, 0.0, 0.0}, 0.15, 33);
+    const double kn_area = kParams.normal_stiffness * 0.4, ks_area = kParams.shear_stiffness * 0.4;
+    auto expect = [&](Vec3 on_rock) {
+        CHECK_VEC_NEAR(s.last.rock_force[0], on_rock, 1e-9);
+        Vec3 on_bolt;
+        for (auto& f : s.last.node_force) on_bolt += f;
+        CHECK_VEC_NEAR(on_bolt, -1.0 * on_rock, 1e-9);
+    };
+    s.step();  // install
+    expect(xy(0.0, 0.0));
+    s.move_rocks(xy(0.0, -1e-4));
+    s.step();
+    expect(xy(0.0, kn_area * 1e-4));
+    s.move_rocks(xy(1e-5, 0.0));
+    s.step();
+    expect(xy(-ks_area * 1e-5, kn_area * 1e-4));
+    s.move_rocks(xy(0.0, 3e-4));  // 1e-4 back to zero force, then open by 2e-4
+    s.step();
+    expect(xy(0.0, 0.0));
+    CHECK_NEAR(contact_of(s, 0).force.gap, 2e-4, 1e-9);
+    s.move_rocks(xy(1e-5, -1.5e-4));  // sheared while still open by 0.5e-4
+    s.step();
+    expect(xy(0.0, 0.0));
+    s.move_rocks(xy(0.0, -1.5e-4));  // closes, then 1e-4 of compression
+    s.step();
+    expect(xy(0.0, kn_area * 1e-4));
+    CHECK(contact_of(s, 0).force.gap == 0.0);
+}
+
+// A newcomer between two loaded, sliding (or nearly sliding) particles takes a third of
+// their normal force; the donors keep less strength, and none may be left holding more shear
+// than its limit. (1) Normal force redistribution without shear compensation: the donors
+// keep their shear and must be capped at mu times their new normal force. (2) All
+// corrections, brittle cohesion: the newcomer arrives after installation, unbonded, and
+// holds only mu F_n of its share; the more heavily pressed donor is left above its limit.
+static void donors_are_left_within_their_limits_when_a_newcomer_arrives() {
+    for (int scenario = 0; scenario < 2; ++scenario) {
+        const bool brittle = scenario == 1;
+        const InterfaceParameters p = brittle ? InterfaceParameters{2.0e8, 9.0e7, 0.5, 1.0e4, true}
+                                              : InterfaceParameters{2.0e8, 9.0e7, 0.6, 0.0};
+        Corrections c;
+        c.shear_force_compensation = brittle;
+        Scene s(p, c, 1.0);
+        const double rest = 0.15 + 0.5 - 0.05;
+        // The donors end the shear step at x = 1 and 3, the newcomer arrives at x = 2.
+        const double shear_first = brittle ? 2.75e-4 : 1e-3;
+        const double shear_second = brittle ? 1.65e-4 : 1e-3;
+        s.rocks.push_back({0, xy(1.0 - shear_first, rest), 0.5, 0.0});
+        s.rocks.push_back({1, xy(3.0 - shear_second, rest), 0.5, 0.0});
+        s.rocks.push_back({2, xy(2.0, 5.0), 0.5, 0.0});  // far off, for now
+        s.add_straight_bolt({0.15, 0.0, 0.0}, {5.85, 0.0, 0.0}, 0.15, 2);
+        s.step();  // install: shadows about [0.5, 1.5] and [2.5, 3.5] share the gap
+        s.rocks[0].position.y -= brittle ? 1.5e-4 : 1e-4;  // 45 (30) kN
+        s.rocks[1].position.y -= brittle ? 0.5e-4 : 1e-4;  // 15 (30) kN
+        s.step();
+        // At 1.5 m^2 each. Brittle: to 99% of the limits, 0.99 (0.5 F_n + c A); else far past
+        // them (slip).
+        s.rocks[0].position.x += shear_first;
+        s.rocks[1].position.x += shear_second;
+        s.step();
+        s.rocks[2].position.y = rest;  // arrives between them: areas 1 m^2 each now
+        s.step();
+        const double newcomer = 4.0e4 / 3.0;  // a third of the donors' 40 kN
+        if (!brittle) {
+            // Donors: 2/3 of 30 kN by area, then 2/3 of that; shear capped at 0.6 * 13.3 kN.
+            CHECK_VEC_NEAR(s.last.rock_force[0], xy(-0.6 * newcomer, newcomer), 1e-9);
+            CHECK_VEC_NEAR(s.last.rock_force[1], xy(-0.6 * newcomer, newcomer), 1e-9);
+            CHECK_VEC_NEAR(s.last.rock_force[2], xy(0.0, newcomer), 1e-9);
+        } else {
+            // At 1 m^2: donors 30 and 10 kN, shear 24.75 and 14.85 kN (cohesion 10 kN each).
+            // The newcomer holds 0.5 * 13.3 kN of its third of 39.6 kN; the donors give that.
+            const double held = 0.5 * newcomer, keep = 1.0 - held / 3.96e4;
+            const double first_limit = 0.5 * 2.0e4 + 1.0e4;  // 20 kN < 24.75 keep = 20.6 kN
+            CHECK(2.475e4 * keep > first_limit);
+            // Pushed past its bonded limit, the first donor's brittle bond breaks: friction
+            // alone, 0.5 * 20 kN.
+            CHECK_VEC_NEAR(s.last.rock_force[0], xy(-0.5 * 2.0e4, 2.0e4), 1e-9);
+            CHECK_VEC_NEAR(s.last.rock_force[1], xy(-1.485e4 * keep, 2.0e4 / 3.0), 1e-9);
+            CHECK_VEC_NEAR(s.last.rock_force[2], xy(-held, newcomer), 1e-9);
+        }
+        for (auto& kv : s.system.contacts()) {
+            const ContactForce& f = kv.second.force;
+            CHECK(norm(f.shear_force) <= (1 + 1e-12) * shear_strength(p, f, kv.second.area));
+        }
+    }
+}
+
+// Area equalization in the driver: gaps in a row of particles up to the two shadows' lengths
+// together are shared (0.9 and 0.99 m between shadows 0.5 m long), a wider one (1.01 m) is
+// not; each contact's normal force is k_n A u on its own area.
+static void packing_gaps_up_to_twice_the_shadows_are_shared_in_the_driver() {
+    Scene s(Corrections{}, 1.0);
+    const double rest = 0.15 + 0.25 - 0.05;
+    for (double x : {1.0, 2.4, 3.89, 5.4})
+        s.rocks.push_back({long(s.rocks.size()), xy(x, rest), 0.25, 0.0});
+    s.add_straight_bolt({0.15, 0.0, 0.0}, {5.85, 0.0, 0.0}, 0.15, 2);
+    s.step();
+    s.move_rocks(xy(0.0, -1e-4));
+    s.step();
+    // Shadows [0.75, 1.25], [2.15, 2.65], [3.64, 4.14], [5.15, 5.65]; boundaries at the
+    // midpoints 1.7 and 3.145; the last owns its shadow.
+    const double areas[] = {1.7 - 0.75, 3.145 - 1.7, 4.14 - 3.145, 0.5};
+    for (std::size_t k = 0; k < 4; ++k) {
+        CHECK_NEAR(contact_of(s, long(k)).area, areas[k], 1e-9);
+        const double fn = kParams.normal_stiffness * areas[k] * 1e-4;
+        CHECK_VEC_NEAR(s.last.rock_force[k], xy(0.0, fn), 1e-9);
+    }
+}
+
+// Where a particle projects onto its bolt: on a straight bolt at the ends and on the last
+// segment; on a hairpin (the chord's guess far off) on the leg it touches.
+static void particles_project_onto_the_segment_they_touch() {
+    const double r = 0.15;
+    std::vector<Vec3> straight;
+    for (int i = 0; i < 33; ++i) straight.push_back(xy(0.15 + 9.7 * i / 32.0, 0.0));
+    struct Case { double x, arc, unclamped; int segment; };
+    for (const Case& c : {Case{9.7, 9.7, 9.7, 31}, Case{9.9, 9.9, 9.9, 31},
+                          Case{10.05, 10.0, 10.05, 31}, Case{0.05, 0.05, 0.05, 0},
+                          Case{-0.05, 0.0, -0.05, 0}, Case{5.1, 5.1, 5.1, 16}}) {
+        double unclamped = 0.0;
+        const AxisProjection pr = project_on_bolt(straight, 0, 33, r, xy(c.x, 0.4), unclamped);
+        CHECK(pr.segment == c.segment);
+        CHECK_NEAR(pr.arc_length, c.arc, 1e-12);
+        CHECK_NEAR(unclamped, c.unclamped, 1e-12);
+        CHECK_NEAR(pr.lateral, 0.4, 1e-12);
+        CHECK_VEC_NEAR(pr.axis_point, xy(std::min(std::max(c.x, 0.0), 10.0), 0.0), 1e-12);
+    }
+    // Hairpin: out along y = 0 to x = 8, up to y = 2, back along y = 2 to x = 0 (1 m segments).
+    std::vector<Vec3> hairpin;
+    for (int i = 0; i <= 8; ++i) hairpin.push_back(xy(i, 0.0));
+    hairpin.push_back(xy(8.0, 1.0));
+    for (int i = 8; i >= 0; --i) hairpin.push_back(xy(i, 2.0));
+    struct Bent { Vec3 x; int segment; double arc, lateral; Vec3 axis, normal; };
+    for (const Bent& b : {Bent{xy(6.5, -0.3), 6, r + 6.5, -0.3, xy(6.5, 0.0), xy(0.0, 1.0)},
+                          Bent{xy(6.5, 2.3), 11, r + 11.5, -0.3, xy(6.5, 2.0), xy(0.0, -1.0)},
+                          Bent{xy(8.3, 1.5), 9, r + 9.5, -0.3, xy(8.0, 1.5), xy(-1.0, 0.0)},
+                          Bent{xy(2.5, 0.3), 2, r + 2.5, 0.3, xy(2.5, 0.0), xy(0.0, 1.0)}}) {
+        double unclamped = 0.0;
+        const AxisProjection pr = project_on_bolt(hairpin, 0, hairpin.size(), r, b.x, unclamped);
+        CHECK(pr.segment == b.segment);
+        CHECK_NEAR(pr.arc_length, b.arc, 1e-12);
+        CHECK_NEAR(pr.lateral, b.lateral, 1e-12);
+        CHECK_VEC_NEAR(pr.axis_point, b.axis, 1e-12);
+        CHECK_VEC_NEAR(pr.in_plane_normal, b.normal, 1e-12);
+    }
+}
+
+// The same rotation while every particle is pressed a little further onto the bolt along
+// the turning normal: the approach loads the normal springs only, k_n A per metre, and
+// creates no shear (the mid-step lever makes rotation plus approach exact).
+static void rotating_while_pressing_loads_only_the_normal_springs() {
+    for (bool through_centre : {true, false}) {
+        Corrections c;
+        c.shear_stiffness_adjustment = through_centre;
+        Scene s = two_loaded_faces(c);
+        std::map<long, ContactForce> before;
+        for (auto& kv : s.system.contacts()) before[kv.second.rock_id] = kv.second.force;
+        const Vec3 centre{5.0, 0.3, 0.0};
+        const double step_angle = 0.01, approach = 2e-6;
+        const int steps = 30;
+        for (int i = 0; i < steps; ++i) {
+            for (auto& n : s.nodes) n = centre + turned(n - centre, step_angle);
+            const Vec3 up = turned(xy(0.0, 1.0), (i + 1) * step_angle);  // the bolt's normal
+            for (auto& r : s.rocks) {
+                const double side = dot(r.position - s.nodes[0], up) > 0 ? 1.0 : -1.0;
+                r.position =
+                    centre + turned(r.position - centre, step_angle) - side * approach * up;
+                r.rotation_increment = step_angle;
+            }
+            s.step();
+        }
+        for (auto& kv : s.system.contacts()) {
+            const ContactForce& then = before[kv.second.rock_id];
+            const double kn_area = kParams.normal_stiffness * kv.second.area;
+            const ContactForce& now = kv.second.force;
+            CHECK_NEAR(now.normal_force, then.normal_force + kn_area * steps * approach, 1e-9);
+            CHECK_VEC_NEAR(now.shear_force, turned(then.shear_force, steps * step_angle), 1e-8);
+        }
+    }
+}
+
 int main() {
     non_finite_positions_are_refused();
     brittle_cohesion_holds_c_L_t_then_breaks();
@@ -284,5 +581,12 @@ int main() {
     installation_over_overlaps_gives_zero_force();
     rigid_rotation_of_a_loaded_pair_creates_no_force();
     macroscopic_stiffness_and_strength_do_not_depend_on_particles();
+    rigid_rotation_turns_every_force_with_the_pair();
+    rotating_while_pressing_loads_only_the_normal_springs();
+    rolling_loads_the_spring_against_the_roll_on_either_face();
+    a_separated_particle_carries_force_only_after_its_gap_closes();
+    donors_are_left_within_their_limits_when_a_newcomer_arrives();
+    packing_gaps_up_to_twice_the_shadows_are_shared_in_the_driver();
+    particles_project_onto_the_segment_they_touch();
     TEST_MAIN_END();
 }

@@ -23,7 +23,7 @@ import numpy as np
 from .body import Bolt, lay_bolt_balls
 from .interface import Corrections, InterfaceParameters
 from ..common.runners import python_runner
-from ..common.scene import BOLT_GROUP, ROCK_GROUP
+from ..common.scene import is_rock_mask
 from ..common.validation import require_positive
 
 
@@ -119,12 +119,11 @@ class PimInterface:
         from yade import wrapper as w
         ids, radii = [], []
         for b in O.bodies:
-            if b is not None and isinstance(b.shape, w.Sphere) and b.groupMask & ROCK_GROUP \
-                    and not b.groupMask & BOLT_GROUP:
+            if b is not None and isinstance(b.shape, w.Sphere) and is_rock_mask(b.groupMask):
                 ids.append(b.id)
                 radii.append(b.shape.radius)
         if not ids:
-            raise ValueError("the scene has no rock particles (groupMask ROCK_GROUP) for the "
+            raise ValueError("the scene has no rock particles (groupMask of scene.is_rock_mask) for the "
                              "bolts to act on")
         self._rock = (np.asarray(ids, np.int64), [O.bodies[i].state for i in ids],
                       np.asarray(radii))

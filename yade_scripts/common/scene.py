@@ -14,6 +14,9 @@ ROCK_GROUP = 0b01
 """groupMask of rock (and concrete) particles."""
 BOLT_GROUP = 0b10
 """groupMask of bolt balls."""
+def is_rock_mask(mask: int) -> bool:
+    """Whether a body of this groupMask is rock (never a bolt ball)."""
+    return bool(mask) and not mask & BOLT_GROUP
 
 
 def planar_engines(*, interaction_radius_factor: float = 1.0, damping: float = 0.2,

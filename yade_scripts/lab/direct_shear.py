@@ -38,6 +38,7 @@ from ..analysis import force_balance
 
 from ..common import scene
 from ..bolts.body import BoltBodyParameters, bolt_bond_states
+from ..bolts.bond_breakage import ParallelBondBreakage, unbreakable_by_force
 from ..common.conventions import slab_thickness_m
 from ..analysis.cracks import CrackRecorder
 from ..common.guards import EnergyWatch
@@ -70,6 +71,9 @@ class DirectShearTest:
         must not load the bolt).
     steps_after_bolt_break (-): the test ends this many steps after a bolt bond breaks
         (the broken bolt's pieces are not separate bolts for the PIM).
+    bonds_break_on_moment: the bolt's bonds break as PFC's parallel bonds, on the normal
+        force with the bending moment (``bolts.bond_breakage``), instead of CohFrict's
+        force-only rule.
     """
     material: str = "concrete_shear"
     block_length_m: float = 0.100
@@ -94,6 +98,7 @@ class DirectShearTest:
     timestep_safety: float = 0.5
     record_every_steps: int = 200
     crack_every_steps: int = 2000
+    bonds_break_on_moment: bool = False
 
     def __post_init__(self):
         for name, unit in (("block_length_m", "m"), ("block_height_m", "m"),
@@ -161,9 +166,15 @@ def build(test: DirectShearTest):
                                      damping=test.damping, after_interactions=[pim.engine()],
                                      after_newton=[watch.engine()])
     body = test.body.with_density_scale(test.bolt_density_scale)
+    if test.bonds_break_on_moment:
+        body, sigma_c, tau_c = unbreakable_by_force(body)
     x = 0.5 * L
     bolt = install_bolt(pim, (x, 0.0), (x, 2 * H + test.shear_gap_m), test.bolt_diameter_m,
                         body)
+    breakage = None
+    if test.bonds_break_on_moment:
+        breakage = ParallelBondBreakage([bolt], sigma_c, tau_c, t)
+        O.engines = O.engines[:-1] + [breakage.engine()] + O.engines[-1:]
 
     def edge(ids, y_edge):
         out = []

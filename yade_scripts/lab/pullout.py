@@ -41,6 +41,7 @@ import numpy as np
 from ..analysis import force_balance
 from ..bolts.body import BoltBodyParameters, bolt_bond_states
 from ..bolts.bolted_block import BoltedBlock, build_bolted_block
+from ..bolts.inclusion import include
 from ..analysis.cracks import CrackRecorder
 from ..common.guards import EnergyWatch, check_timestep
 from ..bolts.interface import Corrections, InterfaceParameters
@@ -67,6 +68,10 @@ class PullOutTest:
     max_displacement_m (m): the pull stops here at the latest, or once the force has
         fallen below stop_fraction (-) of its peak after it.
     confining_stress_Pa (Pa): lateral stress on the block's sides (0: none).
+    included: the bolt fills its hole (``bolts.inclusion``: the rock is cut across the
+        bolt, so lateral stress presses on the interface); False: laid over the rock.
+        The interface's dilation angle (``InterfaceParameters.dilation_angle_deg``) is the
+        other source of normal stress on it.
     """
     material: str = "concrete_pullout"
     width_m: float = 0.8
@@ -92,6 +97,7 @@ class PullOutTest:
     timestep_safety: float = 0.5
     record_every_steps: int = 100
     crack_every_steps: int = 2000
+    included: bool = False
 
     def __post_init__(self):
         for name, unit in (("width_m", "m"), ("height_m", "m"), ("bolt_diameter_m", "m"),
@@ -175,6 +181,7 @@ def build(test: PullOutTest):
     # undamped; the concrete keeps the damping.
     for i in bolt.ball_ids:
         O.bodies[i].state.isDamped = False
+    inclusion = include(bolt) if test.included else None
     head = bolt.ball_ids[-1]
     O.bodies[head].state.blockedDOFs = "xyzXYZ"
     bolt_y0 = np.array([O.bodies[i].state.pos[1] for i in bolt.ball_ids])
@@ -189,7 +196,8 @@ def build(test: PullOutTest):
                 sides.append((i, -1.0, 2.0 * r))
     return dict(pim=pim, bolt=bolt, rock=rock, xy0=xy, radii=radii, base=base, plate=plate,
                 head=head, cracks=cracks, watch=watch, slab_thickness_m=t,
-                mean_diameter_m=d, sides=sides, axis_x_m=x, bolt_y0=bolt_y0)
+                mean_diameter_m=d, sides=sides, axis_x_m=x, bolt_y0=bolt_y0,
+                inclusion=inclusion)
 
 
 def _confine(parts, test: PullOutTest):

@@ -66,6 +66,20 @@ inline Vec3 apply_coulomb_limit(ContactForce& c, double strength) {
     return trial - c.shear_force;
 }
 
+// The Coulomb limit of a contact, whatever changed its shear force (the law, or a
+// correction that moved force to it): a brittle-cohesion bond whose limit is exceeded
+// breaks, and the contact is capped again at friction alone. Returns the surplus.
+inline Vec3 cap_shear(ContactForce& c, const InterfaceParameters& p, double area) {
+    const Vec3 trial = c.shear_force;
+    apply_coulomb_limit(c, shear_strength(p, c, area));
+    if (c.slipping && c.bonded && p.cohesion_breaks_on_slip) {
+        c.bonded = false;  // the bond broke: friction alone from now on
+        apply_coulomb_limit(c, shear_strength(p, c, area));
+        c.slipping = true;
+    }
+    return trial - c.shear_force;
+}
+
 // One step of the law. area: the contact's share of the interface (m^2);
 // closure: normal closure increment (m, positive when the sides approach);
 // shear_increment: relative shear displacement of the rock side (m, in the plane).
@@ -92,18 +106,15 @@ inline LawResult update_contact(ContactForce& c, const InterfaceParameters& p, d
     }
     c.normal_force = trial_normal;
     c.shear_force -= p.shear_stiffness * area * shear_increment;
-    const Vec3 trial_shear = c.shear_force;
-    apply_coulomb_limit(c, shear_strength(p, c, area));
-    if (c.slipping && c.bonded && p.cohesion_breaks_on_slip) {
-        c.bonded = false;  // the bond broke: friction alone from now on
-        apply_coulomb_limit(c, shear_strength(p, c, area));
-        c.slipping = true;
-    }
-    out.shear_surplus = trial_shear - c.shear_force;
-    // Dilation: the slip of this step is the shear the Coulomb limit removed over k_s A;
+    const double strength_before = shear_strength(p, c, area);
+    const double trial_magnitude = norm(c.shear_force);
+    out.shear_surplus = cap_shear(c, p, area);
+    // Dilation: the slip of this step is the excess over the limit the step started
+    // with (a bond's released cohesion is a drop of strength, not a slide) over k_s A;
     // the interface opens by tan(psi) times it against the normal spring.
     if (c.slipping && p.dilation_angle_deg > 0.0) {
-        const double slip = norm(out.shear_surplus) / (p.shear_stiffness * area);
+        const double slip =
+            std::max(0.0, trial_magnitude - strength_before) / (p.shear_stiffness * area);
         c.normal_force += kn_area * std::tan(p.dilation_angle_deg * kPi / 180.0) * slip;
     }
     return out;

@@ -39,11 +39,12 @@ struct CorrectionStep {
 };
 
 // After the corrections that move force, donors and receivers must respect their Coulomb
-// limits again; a contact that slipped in the law stays marked as slipping.
+// limits again (a brittle bond pushed past its limit breaks); a contact that slipped in
+// the law stays marked as slipping.
 inline void recheck_coulomb_limits(SideStep& side) {
     for (SideContact& c : side.view) {
         const bool slipped = c.force->slipping;
-        apply_coulomb_limit(*c.force, shear_strength(*side.params, *c.force, c.area));
+        cap_shear(*c.force, *side.params, c.area);
         c.force->slipping = c.force->slipping || slipped;
     }
 }

@@ -87,7 +87,7 @@ inline long nearest(const std::vector<SideContact>& side, long from, int dir, Ke
 // Add a shear force to contact j up to its Coulomb limit; returns what did not fit.
 inline Vec3 add_shear_up_to_limit(SideContact& c, Vec3 extra, const InterfaceParameters& p) {
     c.force->shear_force += in_plane(extra, c.normal);
-    return apply_coulomb_limit(*c.force, shear_strength(p, *c.force, c.area));
+    return cap_shear(*c.force, p, c.area);   // a brittle bond pushed past its limit breaks
 }
 
 // Hand a shear force to the sticking contacts nearest to slot `from` in direction dir,
