@@ -31,8 +31,14 @@ def test_paper_tables_load_with_their_units():
 
 
 def test_corrections_switch_off_one_by_one():
+    """Each correction alone off: that switch, and only it, is off in the C++ law."""
+    from dataclasses import fields
+    names = [f.name for f in fields(Corrections)]
     assert Corrections().label == "all"
     assert Corrections.none().label == "none"
-    one = Corrections(surplus_force_recapture=False)
-    engine = one.to_engine()
-    assert engine.area_equalization and not engine.surplus_force_recapture
+    for off in names:
+        one = Corrections(**{off: False})
+        engine = one.to_engine()
+        for name in names:
+            assert getattr(engine, name) is (name != off), (off, name)
+        assert off not in one.label and all(n in one.label for n in names if n != off)
