@@ -27,10 +27,9 @@ $(CALIB_DIR)/specimen_size.json: studies/rock/specimen_size.py $(MATERIALS) | de
 $(CALIB_DIR)/specimen_size_tunnel_rock.json: studies/rock/specimen_size.py $(MATERIALS) | deps
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/rock/specimen_size.py --material=tunnel_rock)
 
-# tunnel_rock's strength at the tunnel's stresses (sigma_3 0.5-3 MPa, seeds 1-3).
+# tunnel_rock's strength at the tunnel's stresses (sigma_3 0.5-3 MPa, seeds 1-3), read
+# from the calibration's tests (tests.csv).
 tunnel-envelope: $(CALIB_DIR)/tunnel_envelope.json
-$(CALIB_DIR)/tunnel_envelope.json: studies/rock/tunnel_envelope.py studies/rock/tunnel_envelope.table \
-                                   data/materials/tunnel_rock.json $(PKG_SOURCES) | deps
-	$(call if-stale,$@,yade-batch -j2 --job-threads=1 --log 'results/calibration/raw/batch.@.log' \
-	    studies/rock/tunnel_envelope.table studies/rock/tunnel_envelope.py && \
-	    $(YADE) -n -j1 -x studies/rock/tunnel_envelope.py collect)
+$(CALIB_DIR)/tunnel_envelope.json: studies/rock/tunnel_envelope.py data/materials/tunnel_rock.json \
+                                   $(CALIB_DIR)/tests.csv | deps
+	$(call if-stale,$@,$(PY) studies/rock/tunnel_envelope.py)
