@@ -50,3 +50,13 @@ def test_a_crash_between_renames_cannot_leave_the_material_older_than_its_tables
     finally:
         aw.os.replace = real
     assert order[-1].endswith("m.json")
+
+
+def test_written_files_have_ordinary_permissions(tmp_path):
+    import os
+    import stat
+    path = atomic_write.write_text(tmp_path / "a.txt", "x")
+    mode = stat.S_IMODE(os.stat(path).st_mode)
+    mask = os.umask(0)
+    os.umask(mask)
+    assert mode == 0o666 & ~mask
