@@ -2,7 +2,9 @@
 # Each table row is one yade-batch job; a case stored and up to date is skipped by the
 # study itself (tools/stale.py's rule), so an interrupted `make tunnel` resumes.
 TUNNEL_TABLES := $(wildcard studies/tunnel/*.table)
-TUNNEL_STUDIES := $(filter-out grc_check,$(basename $(notdir $(TUNNEL_TABLES))))
+# In this order: the key cases first, the 1 m resolution case (44,000 particles) last.
+TUNNEL_STUDIES := support length number overburden friction normal_stiffness shear_stiffness \
+                  lambda_install bolt_mass bolt_stiffness release_rate resolution
 
 .PHONY: tunnel tunnel-cases grc-check
 
@@ -11,6 +13,7 @@ tunnel: results/tunnel/summary.csv results/tunnel/grc_check.csv
 results/tunnel/summary.csv: studies/tunnel/tunnel.py $(TUNNEL_TABLES) data/materials/tunnel_rock.json \
                             $(PKG_SOURCES) | engines
 	@mkdir -p results/tunnel/raw
+	$(YADE) -n -j1 -x studies/tunnel/tunnel.py ground 1 2 3
 	@for s in $(TUNNEL_STUDIES); do \
 	    yade-batch -j2 --job-threads=1 --log "results/tunnel/raw/batch.$$s.@.log" \
 	        studies/tunnel/$$s.table studies/tunnel/tunnel.py || exit 1; done

@@ -42,8 +42,9 @@ Studies (one yade-batch table each, studies/tunnel/<study>.table): support (none
   resolution (1.9 m and 1 m particles, about 11,000 and 44,000). The basic and unsupported cases and each study's lowest and highest value
   run at seeds 1-3.
 
-Run one row:   yade-batch -j2 studies/tunnel/length.table studies/tunnel/tunnel.py
-one case:      yade-double -n -j1 -x studies/tunnel/tunnel.py run length [--vtk] [--rerun]
+Run a table:   yade-batch -j2 studies/tunnel/length.table studies/tunnel/tunnel.py
+its cases in turn: yade-double -n -j1 -x studies/tunnel/tunnel.py run length [--vtk] [--rerun]
+the ground of seeds (stage 1, before a batch): ... tunnel.py ground 1 2 3
 collect:       yade-double -n -j1 -x studies/tunnel/tunnel.py collect
 Outputs: results/tunnel/cases/<case>.json (each case), summary.csv, <study>.png,
 <case>_*.png for the basic and unsupported cases; results/tunnel/raw/ (not committed).
@@ -153,6 +154,15 @@ def main(argv):
     if argv and argv[0] == "run":
         for row in study.read_table(TABLES / f"{argv[1]}.table"):
             run_row(row, vtk="--vtk" in argv, rerun="--rerun" in argv)
+        return
+    if argv and argv[0] == "ground":
+        # Stage 1 of a packing seed, built and saved before a batch whose jobs share it.
+        from yade_scripts.tunnel.ground import ground
+        for seed in argv[1:] or ["1"]:
+            row = dict(study.read_table(TABLES / "support.table")[0], seed=int(seed))
+            g = ground(study.case_from_row(row), Progress(f"ground seed {seed}"))
+            print(f"ground of seed {seed}:", {k: v for k, v in g.record.items()
+                                               if k not in ("history", "profile")}, flush=True)
         return
     collect()
 
