@@ -57,8 +57,8 @@ def main():
     tests = tests[(tests.material == "tunnel_rock") & (tests.test == "compression")]
     rows, points = [], []
     for s3 in SIGMA3_PA:
-        sel = tests[np.isclose(tests.confining_stress_Pa.astype(float), s3)
-                    & tests.seed.astype(str).isin([str(s) for s in SEEDS])]
+        seed = pd.to_numeric(tests.seed, errors="coerce")
+        sel = tests[np.isclose(tests.confining_stress_Pa.astype(float), s3) & seed.isin(SEEDS)]
         # One test per seed: the calibration's final evaluation (the rate checks at half
         # the rate are in rate_checks.csv, not here).
         sel = sel[np.isclose(sel.strain_per_step.astype(float),
