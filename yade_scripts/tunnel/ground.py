@@ -300,4 +300,7 @@ def ground(case: TunnelCase, progress=None, use_cache: bool = True) -> Ground:
                       "surface_y_m": g.surface_y_m, "packing_hash": g.packing_hash,
                       "membrane": g.membrane, "record": g.record,
                       "key": key})
-    return g
+    # Every case starts from the saved state, the first one too: the scene as it was
+    # built differs from its reloaded copy (measured: a reduced tunnel's crown moved
+    # 0.021 m by lambda = 0.3 from the one and 0.067 m from the other).
+    return ground(case, progress, use_cache=True)

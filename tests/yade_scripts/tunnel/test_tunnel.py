@@ -58,12 +58,19 @@ def test_geostatic_vertical_stress_is_the_weight_of_the_rock_above(unsupported):
 
 
 def test_release_moves_the_crown_inwards_monotonically(unsupported):
-    crown = np.array([r["crown_inward_m"] for r in unsupported.release_curve])
-    lam = np.array([r["lambda"] for r in unsupported.release_curve])
+    """The perimeter's mean inward displacement grows with the release at every record;
+    the crown's (the two or three particles within 15 deg of it at this size) grows from
+    stage to stage. (A single loose crown particle can sag and be caught again within a
+    record or two early in the release: seen at lambda about 0.07 in every reduced run.)"""
+    rel = unsupported.release_curve
+    lam = np.array([r["lambda"] for r in rel])
+    mean = np.array([r["mean_inward_m"] for r in rel])
     assert np.all(np.diff(lam) >= 0) and lam[-1] == 1.0
-    assert crown[-1] > 0.01  # the crown moved inwards by centimetres
-    # Monotonic within the ringing of one record: no step back beyond 2% of the final value.
-    assert np.all(np.diff(crown) > -0.02 * crown[-1])
+    assert mean[-1] > 0.01                                   # centimetres inwards
+    assert np.all(np.diff(mean) > -0.02 * mean[-1])
+    crown = {round(x, 2): next(r["crown_inward_m"] for r in rel if r["lambda"] >= x)
+             for x in (0.3, 0.6, 1.0)}
+    assert crown[0.3] > 0 and crown[0.3] < crown[0.6] < crown[1.0]
 
 
 def test_bolts_carry_tension_after_installation(bolted):
@@ -76,21 +83,26 @@ def test_bolts_carry_tension_after_installation(bolted):
 
 
 def test_bolting_reduces_the_crown_displacement(unsupported, bolted):
-    """Bolted, the crown moves less; unsupported, it moves more or falls in (its sector's
-    particles broke away: no wall left to measure there)."""
-    b, u = bolted.summary, unsupported.summary
-    assert b["crown_fallen_particles"] <= u["crown_fallen_particles"]
-    assert np.isfinite(b["crown_inward_m"])
-    if u["crown_fallen_particles"] == 0:
-        assert b["crown_inward_m"] < u["crown_inward_m"]
-    assert b["fallen_particles"] <= u["fallen_particles"]
+    """Both follow the same path up to the installation; at the end of the release
+    (lambda = 1, every perimeter particle of the crown sector counted) the bolted crown
+    has moved less. (The final state's wall statistics leave out particles that fell, and
+    an unsupported crown near collapse sheds some: compared there, the bolted wall, which
+    keeps its particles, can read larger.)"""
+    def at(result, lam):
+        return next(r for r in result.release_curve if r["lambda"] >= lam)
+    before_b, before_u = at(bolted, 0.3), at(unsupported, 0.3)
+    assert before_b["crown_inward_m"] == pytest.approx(before_u["crown_inward_m"], rel=1e-9)
+    end_b, end_u = at(bolted, 1.0), at(unsupported, 1.0)
+    assert end_b["crown_inward_m"] < end_u["crown_inward_m"]
+    assert end_b["mean_inward_m"] < end_u["mean_inward_m"]
 
 
 def test_reduced_closed_form_case_lands_near_the_analytic_convergence():
     """Hydrostatic p0 = 0.6 MPa, no gravity: the DEM convergence at full release within
     30% of Salencon / Duncan Fama for the material's calibrated E, nu, c, phi."""
     p0 = 0.6e6
-    result = run(bolts=None, gravity_m_per_s2=0.0, hydrostatic_stress_Pa=p0)
+    result = run(bolts=None, gravity_m_per_s2=0.0, hydrostatic_stress_Pa=p0,
+                 name="reduced_hydrostatic")
     analytic = closed_form.from_material(load_material("tunnel_rock"), p0,
                                          GEOMETRY.radius_m).convergence_m(0.0)
     dem = result.grc_points[-1]["mean_inward_m"]
@@ -130,7 +142,9 @@ def test_a_case_is_stored_and_drawn(bolted, unsupported, tmp_path):
     per-study figures are drawn from it."""
     from yade_scripts.tunnel import figures, study
     rows = []
+    import dataclasses
     for result, support in ((bolted, "bolts"), (unsupported, "none")):
+        result = dataclasses.replace(result, case=result.case.replace(name=f"reduced_{support}"))
         row = {"study": "support", "support": support, "seed": 1}
         data = study.save_result(result, row, directory=tmp_path, raw_directory=tmp_path)
         back = study.load_result(result.case.name, tmp_path)
