@@ -1,6 +1,6 @@
-"""The README's numbers, generated from the result tables (never typed by hand).
+"""The READMEs' numbers, generated from the result tables (never typed by hand).
 
-The README holds blocks
+README.md, results/calibration/README.md and results/tunnel/README.md hold blocks
     <!-- begin:NAME -->
     ...
     <!-- end:NAME -->
@@ -18,38 +18,45 @@ from pathlib import Path
 import pandas as pd
 
 REPO = Path(__file__).resolve().parents[1]
-README = REPO / "README.md"
 
 
 def _pct(x) -> str:
     return f"{100 * x:+.1f}%"
 
 
+def _stress(x: float) -> str:
+    for scale, unit in ((1e9, "GPa"), (1e6, "MPa"), (1e3, "kPa")):
+        if abs(x) >= scale:
+            return f"{x / scale:.4g} {unit}"
+    return f"{x:.4g} Pa"
+
+
 def calibration() -> str:
     m = pd.read_csv(REPO / "results/calibration/materials.csv")
-    props = [("ucs", "UCS", 1e6, "MPa"), ("youngs_modulus", "E", 1e9, "GPa"),
-             ("poissons_ratio", "nu", 1, ""), ("cohesion", "c", 1e3, "kPa"),
-             ("friction_angle", "phi", 1, "deg"), ("tensile_strength", "tensile", 1e6, "MPa")]
+    props = [("ucs", "UCS"), ("youngs_modulus", "E"), ("poissons_ratio", "nu"),
+             ("cohesion", "c"), ("friction_angle", "phi"), ("tensile_strength", "tensile")]
     lines = ["| material | " + " | ".join(p[1] for p in props) + " |",
              "|---" * (len(props) + 1) + "|"]
     for name, sub in m.groupby("material", sort=False):
         cells = []
-        for prop, _, scale, unit in props:
+        for prop, _ in props:
             row = sub[sub.property == prop]
             if row.empty:
                 cells.append("")
                 continue
             r = row.iloc[0]
-            s = scale if not (name == "tunnel_rock" and unit in ("GPa", "MPa")) else (
-                1e6 if unit == "GPa" else 1e3)
-            u = unit if not (name == "tunnel_rock" and unit in ("GPa", "MPa")) else (
-                "MPa" if unit == "GPa" else "kPa")
-            text = f"{float(r.achieved) / s:.4g} {u}".strip()
-            if str(r.rel_error) not in ("", "nan") and not math.isnan(float(r.rel_error)):
-                text += f" ({_pct(float(r.rel_error))})"
+            value = float(r.achieved)
+            text = (f"{value:.3g}" if prop == "poissons_ratio" else
+                    f"{value:.1f} deg" if prop == "friction_angle" else _stress(value))
+            err = pd.to_numeric(r.rel_error, errors="coerce")
+            if not math.isnan(err):
+                text += f" ({_pct(err)})"
             cells.append(text)
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+    return "\n".join(lines) + ("\n\nMeans of seeds 1-3; the error is against the target "
+                               "(concrete: UCS, E of ACI 318-19, nu 0.2; rock: E, nu, c, phi "
+                               "of the design report, its UCS the Mohr-Coulomb value of c and "
+                               "phi); no error: reported, not a target.")
 
 
 def envelope() -> str:
@@ -91,7 +98,30 @@ def tunnel() -> str:
     return "\n".join(lines)
 
 
-BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel}
+def rate_checks() -> str:
+    r = pd.read_csv(REPO / "results/calibration/rate_checks.csv")
+    r = r[r.packings.notna()]
+    lines = ["| material | test | confining (MPa) | seeds | change of the mean peak at half the rate | largest single seed | below 2% |",
+             "|---|---|---|---|---|---|---|"]
+    for x in r.itertuples():
+        lines.append(f"| {x.material} | {x.kind} | {float(x.confining_stress_Pa) / 1e6:g} | "
+                     f"{int(x.packings)} | {100 * float(x.rel_change):.2f}% | "
+                     f"{100 * float(x.max_single_packing_change):.2f}% | {x.below_2_percent} |")
+    return "\n".join(lines)
+
+
+def seed_spread() -> str:
+    s = pd.read_csv(REPO / "results/calibration/seed_spread.csv")
+    s = s[s.seed == "std_over_mean"]
+    lines = ["| material | property | std / mean over seeds 1-3 |", "|---|---|---|"]
+    for x in s.itertuples():
+        lines.append(f"| {x.material} | {x.property} | {100 * float(x.value):.1f}% |")
+    return "\n".join(lines)
+
+
+BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
+          "rate_checks": rate_checks, "seed_spread": seed_spread}
+DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 
 def render(text: str) -> tuple:
@@ -112,15 +142,21 @@ def render(text: str) -> tuple:
 
 
 def main(argv) -> int:
-    text = README.read_text()
-    new, changed = render(text)
-    if "--check" in argv:
-        if changed:
-            print("README blocks out of date:", ", ".join(changed))
-            return 1
-        return 0
-    README.write_text(new)
-    print("rewrote:", ", ".join(changed) or "nothing")
+    stale = []
+    for doc in DOCUMENTS:
+        path = REPO / doc
+        if not path.exists():
+            continue
+        text = path.read_text()
+        new, changed = render(text)
+        if "--check" in argv:
+            stale += [f"{doc}:{c}" for c in changed]
+            continue
+        path.write_text(new)
+        print(f"{doc}: rewrote", ", ".join(changed) or "nothing")
+    if stale:
+        print("blocks out of date:", ", ".join(stale))
+        return 1
     return 0
 
 
