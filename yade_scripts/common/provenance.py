@@ -28,15 +28,26 @@ _inputs: dict = {}
 _packings: dict = {}
 
 
+_revision_at_start: str | None = None
+
+
 def git_revision() -> str:
-    try:
-        rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True,
-                             text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               cwd=REPO, capture_output=True, text=True).stdout.strip()
-        return rev + ("-dirty" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
+    """The revision this process started from: HEAD, "-dirty" if tracked sources or data
+    differed from it. Taken once, at the first call: a run that writes its own tracked
+    outputs (data/materials/*.json, results/) must not call its later files dirty, and
+    files under results/ are outputs, never inputs, so they never make a tree dirty."""
+    global _revision_at_start
+    if _revision_at_start is None:
+        try:
+            rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True,
+                                 text=True, check=True).stdout.strip()
+            dirty = subprocess.run(
+                ["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
+                 ":(exclude)results"], cwd=REPO, capture_output=True, text=True).stdout.strip()
+            _revision_at_start = rev + ("-dirty" if dirty else "")
+        except (OSError, subprocess.CalledProcessError):
+            return "unknown"
+    return _revision_at_start
 
 
 def yade_version() -> str:
