@@ -46,7 +46,8 @@ Run a table:   yade-batch -j2 studies/tunnel/length.table studies/tunnel/tunnel.
 its cases in turn: yade-double -n -j1 -x studies/tunnel/tunnel.py run length [--vtk] [--rerun]
 the ground of seeds (stage 1, before a batch): ... tunnel.py ground 1 2 3
 collect:       yade-double -n -j1 -x studies/tunnel/tunnel.py collect
-Outputs: results/tunnel/cases/<case>.json (each case), summary.csv, <study>.png,
+Outputs: results/tunnel/cases/<case>.json (each case), summary.csv, perimeter.csv (inward
+displacement against angle, every case), <study>.png,
 <case>_*.png for the basic and unsupported cases; results/tunnel/raw/ (not committed).
 """
 import os
@@ -98,7 +99,7 @@ def run_row(row: dict, vtk=False, rerun=False):
 def collect():
     """summary.csv and the figures, from every stored case the tables name."""
     import numpy as np
-    rows, used = [], []
+    rows, used, perimeter = [], [], {}
     for name, (column, unit, title) in STUDIES.items():
         table = TABLES / f"{name}.table"
         if not table.exists():
@@ -110,6 +111,7 @@ def collect():
                 continue
             used.append(data)
             rows.append(study.summary_row(name, data))
+            perimeter[data["name"]] = study.perimeter_rows(data)
             label = row["support"] if name == "overburden" else ""
             value = row[column]
             group = series.setdefault(label, {})
@@ -134,6 +136,8 @@ def collect():
         return
     table = table[study.SUMMARY_COLUMNS + [c for c in study.EXTRA_COLUMNS if c in table]]
     write_csv(study.OUT / "summary.csv", table)
+    write_csv(study.OUT / "perimeter.csv", pd.DataFrame(
+        [r for name in sorted(perimeter) for r in perimeter[name]]))
     write_json(study.OUT / "summary_provenance.json", provenance(
         {"cases": sorted({d["name"] for d in used}),
          "revisions": sorted({str(d.get("git_revision")) for d in used})}))

@@ -160,3 +160,13 @@ def summary_row(study: str, data: dict) -> dict:
     row["K0_mid_depth"] = data["ground"].get("K0_mid_depth")
     row["git_revision"] = data.get("git_revision")
     return row
+
+
+def perimeter_rows(data: dict) -> list:
+    """The inward displacement of each perimeter particle of one case, by angle (deg from
+    +x, counter-clockwise; the crown is 90): rows of results/tunnel/perimeter.csv."""
+    per = data["perimeter"]
+    return [{"case": data["name"], "seed": data["summary"]["seed"], "angle_deg": a,
+             "inward_m": u, "fallen": bool(f)}
+            for a, u, f in zip(per["angle_deg"], per["inward_m"], per["fallen"])]
+
