@@ -12,8 +12,10 @@
     the cracked-zone radius: the outermost ring, of a mean diameter's width and counted
     from the wall without a gap, in which at least CRACKED_RING_FRACTION of the bonds
     cracked;
-  * every bolt: the axial force along it (N, in the slab's 2D bolt) and the interface slip
-    along it (m);
+  * every bolt: the axial force along it (N, in the slab's 2D bolt), the interface slip
+    along it (m), and the net axial force the interface puts on it (N): a bolt with free
+    ends is in static equilibrium only if that is near zero against its largest axial
+    force;
   * the displacement field around the tunnel (for the deformation figure).
 """
 from __future__ import annotations
@@ -92,6 +94,19 @@ def in_rock_mass(ids, rock_ids) -> np.ndarray:
     return np.array([mask[index[int(i)]] for i in ids], dtype=bool)
 
 
+def interface_net_axial_N(system, index: int) -> float:
+    """Sum over bolt ``index``'s balls of the interface's force along the bolt's chord
+    (N, at the last step; positive outwards from the wall)."""
+    if system.pim.last_forces is None:
+        return 0.0
+    node_ids, f_node = system.pim.last_forces[3], np.asarray(system.pim.last_forces[4])
+    bolt = system.bolts[index]
+    t = np.array(bolt.end_m, float) - np.array(bolt.start_m, float)
+    t /= np.linalg.norm(t)
+    mine = np.isin(node_ids, np.asarray(bolt.ball_ids))
+    return float(np.sum(f_node[mine, :2] @ t))
+
+
 def measure(case, ground, opening, system, cracks) -> dict:
     from yade import O
     u_all = excavation.inward_displacement_m(opening)
@@ -114,6 +129,7 @@ def measure(case, ground, opening, system, cracks) -> dict:
             s, tension = bolting.axial_forces(bolt)
             slip = bolting.interface_slip(system, k)
             bolts.append({"angle_deg": angle, "s_m": s, "tension_N": tension,
+                          "interface_net_axial_N": interface_net_axial_N(system, k),
                           "slip_s_m": slip["s_m"], "slip_m": slip["slip_m"],
                           "max_tension_N": float(tension.max()) if tension.size else 0.0,
                           "broken_bonds": int(np.sum(tension == 0.0))})

@@ -38,7 +38,7 @@ SUMMARY_COLUMNS = ["study", "case", "support", "n_bolts", "length_m", "overburde
 EXTRA_COLUMNS = ["sidewall_inward_m", "invert_inward_m", "cracks_tensile", "cracks_shear",
                  "cracked_radius_m", "fallen_particles", "crown_fallen_particles",
                  "bolt_mass_factor", "bolt_stiffness_cap", "release_time_s",
-                 "final_unbalanced_ratio", "bolt_density_scale", "dt_s",
+                 "final_unbalanced_ratio", "final_bolt_unbalanced_ratio", "bolt_density_scale", "dt_s",
                  "K0_mid_depth", "git_revision"]
 
 
@@ -154,6 +154,8 @@ def summary_row(study: str, data: dict) -> dict:
     row["release_time_s"] = data["row"].get("release_time_s", DEFAULT_RELEASE_TIME_S)
     row["final_unbalanced_ratio"] = data["stages"]["support_and_release"].get(
         "final_unbalanced_ratio")
+    row["final_bolt_unbalanced_ratio"] = data["stages"]["support_and_release"].get(
+        "final_bolt_unbalanced_ratio")
     for k in EXTRA_COLUMNS:
         if k in s:
             row[k] = s[k]

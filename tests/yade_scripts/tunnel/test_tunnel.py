@@ -82,6 +82,23 @@ def test_bolts_carry_tension_after_installation(bolted):
     assert max(np.abs(b["slip_m"]).max() for b in bolted.bolts if len(b["slip_m"])) > 0.0
 
 
+def test_bolts_end_in_static_equilibrium(bolted):
+    """A free bolt at rest: the interface's axial forces on it sum to nearly zero against
+    its largest axial force, and its balls' unbalanced-force ratio met the final criterion
+    (measured before that check existed: net 80-150% of the largest force on two of five
+    bolts, which were still accelerating)."""
+    stage = bolted.stages["support_and_release"]
+    assert stage["final_converged"]
+    assert stage["final_bolt_unbalanced_ratio"] <= CONTROL.final_equilibrium.max_unbalanced_ratio
+    # Bolts that carry a tenth of the largest bolt force or more (below that the
+    # residual is the scene's noise, not the bolt's).
+    largest = max(np.abs(b["tension_N"]).max() for b in bolted.bolts)
+    loaded = [b for b in bolted.bolts if np.abs(b["tension_N"]).max() >= 0.1 * largest]
+    assert loaded
+    for b in loaded:
+        assert abs(b["interface_net_axial_N"]) <= 0.15 * np.abs(b["tension_N"]).max()
+
+
 def test_bolting_reduces_the_crown_displacement(unsupported, bolted):
     """Both follow the same path up to the installation; at the end of the release
     (lambda = 1, every perimeter particle of the crown sector counted) the bolted crown
