@@ -31,6 +31,12 @@ def _stress(x: float) -> str:
     return f"{x:.4g} Pa"
 
 
+ENVELOPE_MATERIALS = ("tunnel_rock",)
+"""Materials calibrated to a strength envelope (rock.calibration: every mean biaxial peak
+within 10% of the target line); their c and phi are the line fitted to the peaks."""
+ENVELOPE_FIT = ("cohesion", "friction_angle")
+
+
 def calibration() -> str:
     m = pd.read_csv(REPO / "results/calibration/materials.csv")
     props = [("ucs", "UCS"), ("youngs_modulus", "E"), ("poissons_ratio", "nu"),
@@ -49,14 +55,19 @@ def calibration() -> str:
             text = (f"{value:.3g}" if prop == "poissons_ratio" else
                     f"{value:.1f} deg" if prop == "friction_angle" else _stress(value))
             err = pd.to_numeric(r.rel_error, errors="coerce")
-            if not math.isnan(err):
+            if prop in ENVELOPE_FIT and name in ENVELOPE_MATERIALS:
+                text += f" (line fit, {_pct(err)})"
+            elif not math.isnan(err):
                 text += f" ({_pct(err)})"
             cells.append(text)
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + ("\n\nMeans of seeds 1-3; the error is against the target "
-                               "(concrete: UCS, E of ACI 318-19, nu 0.2; rock: E, nu, c, phi "
-                               "of the design report, its UCS the Mohr-Coulomb value of c and "
-                               "phi); no error: reported, not a target.")
+                               "(concrete: UCS, E of ACI 318-19, nu 0.2; rock: E, nu and the "
+                               "strength line c, phi of the design report, its UCS the "
+                               "Mohr-Coulomb value of c and phi); no error: reported, not a "
+                               "target. tunnel_rock's target is the line itself (the envelope "
+                               "table below); its c and phi are the line fitted to the peaks "
+                               "at 0.5-3 MPa, whose intercept seed scatter moves by 20-30%.")
 
 
 def envelope() -> str:
@@ -98,6 +109,50 @@ def tunnel() -> str:
     return "\n".join(lines)
 
 
+def _basic_seed1(s):
+    return s[(s.study == "support") & (s.support == "bolts") & (s.seed == 1)].iloc[0]
+
+
+def tunnel_means() -> str:
+    """The time-step means and the release rate against the basic case (seed 1)."""
+    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
+    base = _basic_seed1(s)
+    lines = ["| check | value | max inward (mm) | change | mean inward (mm) | change | crown (mm) | change | largest bolt force (kN, slab) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for study, column, unit in (("bolt_mass", "bolt_mass_factor", "x"),
+                                ("bolt_stiffness", "bolt_stiffness_cap", "N/m per m"),
+                                ("release_rate", "release_time_s", "s per unit lambda")):
+        for r in s[s.study == study].sort_values(column).itertuples():
+            def ch(col):
+                return _pct(getattr(r, col) / base[col] - 1.0)
+            lines.append(f"| {study} | {getattr(r, column):g} {unit} | {1e3 * r.max_inward_m:.0f} | "
+                         f"{ch('max_inward_m')} | {1e3 * r.mean_inward_m:.0f} | {ch('mean_inward_m')} | "
+                         f"{1e3 * r.crown_inward_m:.0f} | {ch('crown_inward_m')} | "
+                         f"{r.max_bolt_force_N / 1e3:.0f} |")
+    return "\n".join(lines)
+
+
+def tunnel_cost() -> str:
+    """Wall time per case (each case once, whatever the studies that share it)."""
+    s = pd.read_csv(REPO / "results/tunnel/summary.csv").drop_duplicates("case")
+    ms = 1e3 * s.wall_s / s.steps
+    rows = [("cases", f"{len(s)}"),
+            ("wall time per case, median (min)", f"{s.wall_s.median() / 60:.1f}"),
+            ("wall time per case, range (min)", f"{s.wall_s.min() / 60:.1f} - {s.wall_s.max() / 60:.1f}"),
+            ("steps per case after the ground, median", f"{s.steps.median():.0f}"),
+            ("ms per step, median (range)", f"{ms.median():.1f} ({ms.min():.1f} - {ms.max():.1f})"),
+            ("sum of the cases' wall times (h)", f"{s.wall_s.sum() / 3600:.2f}")]
+    return "\n".join(["| | |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows])
+
+
+def tunnel_grounds() -> str:
+    s = pd.read_csv(REPO / "results/tunnel/summary.csv").drop_duplicates("seed")
+    lines = ["| seed | rock particles after the excavation | K0 = sigma_h / sigma_v at mid-depth |", "|---|---|---|"]
+    for r in s.sort_values("seed").itertuples():
+        lines.append(f"| {r.seed} | {r.particles} | {r.K0_mid_depth:.3f} |")
+    return "\n".join(lines)
+
+
 def rate_checks() -> str:
     r = pd.read_csv(REPO / "results/calibration/rate_checks.csv")
     r = r[r.packings.notna()]
@@ -120,6 +175,8 @@ def seed_spread() -> str:
 
 
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
+          "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
+          "tunnel_grounds": tunnel_grounds,
           "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
