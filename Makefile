@@ -28,7 +28,7 @@ endef
 
 .PHONY: help deps engines test test-cpp test-py demo clean
 help:
-	@echo "make demo         run a small bolted block on the embedded preset (results/demo/)"
+	@echo "make demo         the reduced tunnel, unsupported and bolted, and a small pull-out (results/demo/)"
 	@echo "make test         C++ tests (ctest) and Python/YADE tests (pytest)"
 	@echo "make calibrate    rock and concrete calibration (data/materials/, results/calibration/)"
 	@echo "make tunnel       the tunnel study: every table, closed-form check, figures (results/tunnel/)"
@@ -62,9 +62,11 @@ test-py: engines
 
 test: test-cpp test-py
 
-# The main job on its embedded quick preset: always runs (about a minute).
+# The main job on its embedded quick preset: always runs (a few minutes): the reduced
+# tunnel, unsupported and bolted (studies/tunnel/demo.py), then a bolt pulled out of a block.
 demo: engines
-	$(YADE) -n -x studies/demo.py
+	$(YADE) -n -j1 -x studies/tunnel/demo.py
+	$(YADE) -n -j1 -x studies/demo.py
 
 clean:
 	rm -rf build $(PIM_MODULE) yade_scripts/_pim*.so

@@ -5,19 +5,14 @@ import dataclasses
 import numpy as np
 import pytest
 
-from yade_scripts.common.equilibrium import EquilibriumCriterion
 from yade_scripts.rock.materials import load_material
 from yade_scripts.tunnel import closed_form
-from yade_scripts.tunnel.parameters import BoltPattern, StageControl, TunnelCase, TunnelGeometry
+from yade_scripts.tunnel.parameters import TunnelCase
+from yade_scripts.tunnel.presets import QUICK_BOLTS, QUICK_CONTROL, QUICK_GEOMETRY
 from yade_scripts.tunnel.run import run_case
 
-GEOMETRY = TunnelGeometry(domain_width_m=80.0, domain_depth_m=80.0, tunnel_diameter_m=16.0,
-                          overburden_m=24.0, mean_diameter_m=2.0, seed=1)
-CONTROL = StageControl(release_time_per_unit_s=8.0,
-                       geostatic=EquilibriumCriterion(1e-3, 500, 2000, 40000),
-                       stage_equilibrium=EquilibriumCriterion(1e-2, 500, 0, 10000),
-                       final_equilibrium=EquilibriumCriterion(1e-3, 500, 500, 20000))
-BOLTS = BoltPattern(count=5, length_m=5.0)
+# The reduced scene is make demo's quick preset (one place: yade_scripts/tunnel/presets.py).
+GEOMETRY, CONTROL, BOLTS = QUICK_GEOMETRY, QUICK_CONTROL, QUICK_BOLTS
 
 
 @pytest.fixture(scope="module", autouse=True)
