@@ -18,6 +18,7 @@ results/tunnel/summary.csv: studies/tunnel/tunnel.py $(TUNNEL_TABLES) data/mater
 	    yade-batch -j2 --job-threads=1 --log "results/tunnel/raw/batch.$$s.@.log" \
 	        studies/tunnel/$$s.table studies/tunnel/tunnel.py || exit 1; done
 	$(YADE) -n -j1 -x studies/tunnel/tunnel.py collect
+	$(PY) studies/tunnel/wall_report.py
 
 grc-check: results/tunnel/grc_check.csv
 results/tunnel/grc_check.csv: studies/tunnel/grc_check.py studies/tunnel/grc_check.table \

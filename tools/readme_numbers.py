@@ -93,19 +93,25 @@ def grc() -> str:
 
 
 def tunnel() -> str:
+    """Every case (means over its seeds): the wall's convergence read over stretches of
+    wall (wall.csv, tunnel.wall) and the particle values the runs measured (summary.csv)."""
     s = pd.read_csv(REPO / "results/tunnel/summary.csv")
-    lines = ["| study | case | seeds | max inward (mm) | mean inward (mm) | crown (mm) | sidewalls (mm) | max bolt force (kN, slab) | cracks | wall time (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    w = pd.read_csv(REPO / "results/tunnel/wall.csv")
+    s = s.merge(w[["study", "case", "max_wall_inward_m", "crown_wall_m", "sidewall_wall_m",
+                   "detached"]], on=["study", "case"], how="left")
+    lines = ["| study | case | seeds | wall max (mm) | wall crown (mm) | wall sidewalls (mm) | largest particle (mm) | detached grains | max bolt force (kN, slab) | cracks | wall time (min) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     s["key"] = s.case.str.replace(r"_s\d+$", "", regex=True)
     for (study, key), sub in s.groupby(["study", "key"], sort=False):
         def mm(col):
             v = sub[col].astype(float) * 1e3
             return f"{v.mean():.0f}" + (f" +- {v.std(ddof=1):.0f}" if len(v) > 1 else "")
-        lines.append(f"| {study} | {key} | {len(sub)} | {mm('max_inward_m')} | "
-                     f"{mm('mean_inward_m')} | {mm('crown_inward_m')} | "
-                     f"{mm('sidewall_inward_m') if 'sidewall_inward_m' in sub else ''} | "
+        lines.append(f"| {study} | {key} | {len(sub)} | {mm('max_wall_inward_m')} | "
+                     f"{mm('crown_wall_m')} | {mm('sidewall_wall_m')} | {mm('max_inward_m')} | "
+                     f"{sub.detached.astype(float).mean():.0f} | "
                      f"{sub.max_bolt_force_N.astype(float).mean() / 1e3:.0f} | "
-                     f"{sub.cracks.astype(float).mean():.0f} | {sub.wall_s.astype(float).mean():.0f} |")
+                     f"{sub.cracks.astype(float).mean():.0f} | "
+                     f"{sub.wall_s.astype(float).mean() / 60:.1f} |")
     return "\n".join(lines)
 
 
