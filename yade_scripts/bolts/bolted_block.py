@@ -1,16 +1,15 @@
-"""A bonded rock block with bolts laid over it: the scene the tests, the demo and the
-benchmark compose from specimen, rock, bolt and PIM engine."""
+"""A bonded rock block with bolts: the scene the tests, the demo and the benchmark compose
+from specimen, rock, bolt and its coupling to the rock. The coupling is the PIM engine by
+default (bolts laid over the rock); ``method`` picks another of ``methods.BoltMethod``."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..common import scene
 from .body import BoltBodyParameters
 from ..common.conventions import slab_thickness_m
 from .interface import Corrections, InterfaceParameters
+from .methods import BoltMethod, MethodOptions, build_scene
 from ..rock.materials import CpmParams
-from .pim_engine import PimInterface, install_bolt
-from ..rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor
 from ..rock.specimen import SpecimenSpec, generate_packing
 
 # A generic sandstone-like bonded rock for scenes that are not about the rock itself;
@@ -26,6 +25,9 @@ class BoltedBlock:
 
     rock: CpmParams, or a calibrated material (materials.CalibratedMaterial).
     bolts: ((x0, y0), (x1, y1)) end points of each bolt (m).
+    method: how the bolts are represented (``methods.BoltMethod`` or its name; default the
+        PIM with its corrections, ``corrections``); method_options: the settings of the
+        methods that have any (``methods.MethodOptions``).
     """
     width_m: float = 10.0
     height_m: float = 6.0
@@ -40,27 +42,30 @@ class BoltedBlock:
     corrections: Corrections = Corrections()
     damping: float = 0.2
     timestep_safety: float = 0.5
+    method: BoltMethod = BoltMethod.PIM
+    method_options: MethodOptions = MethodOptions()
+
+    def __post_init__(self):
+        object.__setattr__(self, "method", BoltMethod.of(self.method))
 
 
 def build_bolted_block(spec: BoltedBlock, after_newton=()):
-    """Build the scene (O.reset() first); returns (pim, bolts, rock_ids).
+    """Build the scene (O.reset() first); returns (coupling, bolts, rock_ids).
 
     Every input is validated (parameters, bolt coordinates) before the first step; the
     block is bonded, then O.dt is set to timestep_safety times the scene's stable limit,
-    interface springs included, and checked.
+    interface springs included, and checked. coupling is the PimInterface for the PIM
+    methods (a), (b), else the method's coupling (``methods.build_scene``).
     """
     from yade import O
     O.reset()
     packing = generate_packing(SpecimenSpec(width_m=spec.width_m, height_m=spec.height_m,
                                             mean_diameter_m=spec.mean_diameter_m,
                                             size_ratio=spec.size_ratio, seed=spec.seed))
-    rock_ids = add_bonded_rock(packing, spec.rock)
-    pim = PimInterface(spec.interface, slab_thickness_m(spec.mean_diameter_m),
-                       spec.corrections)
-    O.engines = scene.planar_engines(interaction_radius_factor=bonding_radius_factor(packing),
-                                     damping=spec.damping, after_interactions=[pim.engine()],
-                                     after_newton=list(after_newton))
-    bolts = [install_bolt(pim, start, end, spec.bolt_diameter_m, spec.body)
-             for start, end in spec.bolts]
-    bond_and_set_timestep(pim, spec.timestep_safety)
-    return pim, bolts, rock_ids
+    return build_scene(spec.method, packing=packing, rock=spec.rock, bolts=spec.bolts,
+                       bolt_diameter_m=spec.bolt_diameter_m, body=spec.body,
+                       interface=spec.interface,
+                       slab_thickness_m=slab_thickness_m(spec.mean_diameter_m),
+                       corrections=spec.corrections, damping=spec.damping,
+                       timestep_safety=spec.timestep_safety, after_newton=after_newton,
+                       options=spec.method_options)

@@ -1,6 +1,9 @@
 """The pull-out test (Collins et al. 1989; Weng et al. figures 6 and 7) as a YADE scene.
 
 Set-up
+  * The bolt is represented by ``method`` (``bolts.methods.BoltMethod``; default the PIM
+    with its corrections, the model of this package); the rest of the test is the same for
+    every method.
   * A block of bonded concrete (a calibrated material, data/materials) of width x height,
     its top face at y = height. A bolt of the bolt diameter, laid vertically at the centre
     from the embedment depth below the top face to head_length_m above it.
@@ -9,11 +12,13 @@ Set-up
     the cone free to form); both are free laterally only where stated (base: fixed).
   * Optional lateral confinement: a constant stress on the left and right faces, applied
     after the bolt is installed and held while the block settles, then during the pull.
-  * The bolt's top ball is pulled up at pull_velocity_m_per_s, reached over ramp_steps.
+  * The bolt's top ball is pulled up at pull_velocity_m_per_s, reached over ramp_steps
+    (strengthened zone, which has no ball: the zone's head particles).
 
 Measured
   * pull force: the interface's resistance (minus the sum along the pull of the PIM forces
-    on the bolt), which the concrete carries; also the force on the pulled ball (it rings
+    on the bolt; for the other methods, of every force from outside the bolt on its
+    bodies), which the concrete carries; also the force on the pulled ball (it rings
     with the stiff bolt's axial vibration) and the supports' reaction, for the balance;
   * head displacement; cracks (cracks.py); interface contacts and their slip along the bolt;
     the bolt's bonds.
@@ -39,10 +44,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..analysis import force_balance
-from ..bolts.body import BoltBodyParameters, bolt_bond_states
+from ..bolts.body import BoltBodyParameters
 from ..bolts.bolted_block import BoltedBlock, build_bolted_block
 from ..bolts.inclusion import include
-from ..analysis.cracks import CrackRecorder
+from ..bolts import methods
+from ..bolts.methods import BoltMethod, MethodOptions
 from ..common.guards import EnergyWatch, check_timestep
 from ..bolts.interface import Corrections, InterfaceParameters
 from .result import LabResult
@@ -71,7 +77,10 @@ class PullOutTest:
     included: the bolt fills its hole (``bolts.inclusion``: the rock is cut across the
         bolt, so lateral stress presses on the interface); False: laid over the rock.
         The interface's dilation angle (``InterfaceParameters.dilation_angle_deg``) is the
-        other source of normal stress on it.
+        other source of normal stress on it. Only for methods with bolt balls laid over
+        the rock (the bonded-element bolt has its hole already, the zone has no body).
+    method: the bolt representation (``bolts.methods.BoltMethod`` or its name);
+        method_options: its settings (``bolts.methods.MethodOptions``).
     """
     material: str = "concrete_pullout"
     width_m: float = 0.8
@@ -98,8 +107,15 @@ class PullOutTest:
     record_every_steps: int = 100
     crack_every_steps: int = 2000
     included: bool = False
+    method: BoltMethod = BoltMethod.PIM
+    method_options: MethodOptions = MethodOptions()
 
     def __post_init__(self):
+        object.__setattr__(self, "method", BoltMethod.of(self.method))
+        if self.included and self.method in (BoltMethod.BONDED_ELEMENT,
+                                             BoltMethod.STRENGTHENED_ZONE):
+            raise ValueError(f"included=True needs a bolt laid over the rock; method "
+                             f"{self.method.value!r} has none")
         for name, unit in (("width_m", "m"), ("height_m", "m"), ("bolt_diameter_m", "m"),
                            ("embedment_m", "m"), ("bolt_density_scale", "(-)"),
                            ("plate_clear_radius_m", "m"), ("pull_velocity_m_per_s", "m/s"),
@@ -162,10 +178,11 @@ def build(test: PullOutTest):
         bolt_diameter_m=test.bolt_diameter_m,
         body=test.body.with_density_scale(test.bolt_density_scale),
         interface=test.interface, corrections=test.corrections, damping=test.damping,
-        timestep_safety=test.timestep_safety), after_newton=[watch.engine()])
+        timestep_safety=test.timestep_safety, method=test.method,
+        method_options=test.method_options), after_newton=[watch.engine()])
     rock = list(rock)
     t = pim.slab_thickness_m
-    cracks = CrackRecorder(rock)
+    cracks = methods.crack_recorder(pim, rock)
     xy = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in rock])
     radii = np.array([O.bodies[i].shape.radius for i in rock])
     base = [i for i, p, r in zip(rock, xy, radii) if p[1] - r < 0.5 * d]
@@ -182,8 +199,10 @@ def build(test: PullOutTest):
     for i in bolt.ball_ids:
         O.bodies[i].state.isDamped = False
     inclusion = include(bolt) if test.included else None
-    head = bolt.ball_ids[-1]
-    O.bodies[head].state.blockedDOFs = "xyzXYZ"
+    heads = methods.head_ids(pim, bolt)
+    head = heads[0]
+    for i in heads:
+        O.bodies[i].state.blockedDOFs = "xyzXYZ"
     bolt_y0 = np.array([O.bodies[i].state.pos[1] for i in bolt.ball_ids])
     # Holding the head (a bolt ball like the others) leaves the checked time step valid.
     check_timestep(O.dt, pim)
@@ -194,10 +213,14 @@ def build(test: PullOutTest):
                 sides.append((i, +1.0, 2.0 * r))
             elif p[0] + r > test.width_m - 0.5 * d:
                 sides.append((i, -1.0, 2.0 * r))
+    # The area the interface failure is measured on: the embedded interface's, 2 L t, for
+    # the PIM (its contact areas sum to it); the installed contacts' own areas otherwise.
+    interface_area = (2.0 * test.embedment_m * t if test.method.uses_pim
+                      else pim.installed_area_m2(0, test.embedment_m))
     return dict(pim=pim, bolt=bolt, rock=rock, xy0=xy, radii=radii, base=base, plate=plate,
-                head=head, cracks=cracks, watch=watch, slab_thickness_m=t,
-                mean_diameter_m=d, sides=sides, axis_x_m=x, bolt_y0=bolt_y0,
-                inclusion=inclusion)
+                head=head, heads=heads, cracks=cracks, interface_area_m2=interface_area,
+                watch=watch, slab_thickness_m=t, mean_diameter_m=d, sides=sides, axis_x_m=x,
+                bolt_y0=bolt_y0, inclusion=inclusion)
 
 
 def _confine(parts, test: PullOutTest):
@@ -220,18 +243,26 @@ def run_pullout(test: PullOutTest) -> PullOutResult:
     if test.confining_stress_Pa > 0:
         _confine(parts, test)
     pim, bolt, head = parts["pim"], parts["bolt"], parts["head"]
+    heads = parts["heads"]
     held = parts["base"] + parts["plate"]
     y0 = O.bodies[head].state.pos[1]
 
     def drive(v):
-        O.bodies[head].state.vel = (0.0, v, 0.0)
+        for i in heads:
+            O.bodies[i].state.vel = (0.0, v, 0.0)
+
+    def interface_resistance():
+        if not test.method.uses_pim:
+            return float(pim.resistance_N(bolt)[1])
+        f_node = pim.last_forces[4] if pim.last_forces is not None else np.zeros((1, 2))
+        return -float(f_node[:, 1].sum())
 
     def measure():
-        f_node = pim.last_forces[4] if pim.last_forces is not None else np.zeros((1, 2))
-        pull = -float(f_node[:, 1].sum())
+        pull = interface_resistance()
         reaction = sum(O.forces.f(i)[1] for i in held)
         disp = O.bodies[head].state.pos[1] - y0
-        return pull, disp, (O.iter, O.time, disp, pull, -O.forces.f(head)[1], reaction)
+        head_force = sum(-O.forces.f(i)[1] for i in heads)
+        return pull, disp, (O.iter, O.time, disp, pull, head_force, reaction)
 
     rows = run_displacement_controlled(test.control(), drive=drive, measure=measure,
                                        cracks=parts["cracks"], watch=parts["watch"])
@@ -243,7 +274,7 @@ def run_pullout(test: PullOutTest) -> PullOutResult:
     peak = float(curve["pull_N"][k])
     cracks = parts["cracks"].cracks()
     contacts = _contacts_with_slip(parts)
-    broken = sum(1 for *_, intact in bolt_bond_states(bolt) if not intact)
+    broken = methods.broken_bolt_bonds(pim, bolt)
     mode, failed_fraction, off = failure_mode(test, parts, cracks, contacts, broken)
     return PullOutResult(
         curve=curve, peak_N=peak, displacement_at_peak_m=float(curve["displacement_m"][k]),
@@ -311,7 +342,7 @@ def failure_mode(test: PullOutTest, parts, cracks, contacts, bolt_bonds_broken):
     embedded = contacts["arc_length_m"] <= test.embedment_m
     area = contacts["area_m2"][embedded]
     failed = (~contacts["bonded"][embedded].astype(bool)) | contacts["slipping"][embedded].astype(bool)
-    total = 2.0 * test.embedment_m * parts["slab_thickness_m"]  # both faces
+    total = parts["interface_area_m2"]  # both faces
     fraction = float(area[failed].sum() / total) if total > 0 else 0.0
     # An interface whose contacts have all left it has failed completely.
     fraction = max(fraction, 1.0 - float(area.sum() / total))
