@@ -1,5 +1,5 @@
 # The PIM interface studies and the coupling benchmark. Included by the main Makefile.
-.PHONY: interface bench
+.PHONY: interface interface-boundary shear-lag bench
 
 interface: results/interface/invariance_provenance.json
 results/interface/invariance_provenance.json: studies/bolts/interface_invariance.py \
@@ -11,3 +11,16 @@ bench: results/bench/coupling_provenance.json
 results/bench/coupling_provenance.json: studies/bolts/bench_coupling.py $(PKG_SOURCES) \
                                          $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/bench_coupling.py)
+
+# The interface direct shear read from the boundary (platen force over W t, applied normal
+# stress, platen displacement less the block's own compliance): 3 sizes x 3 seeds, on/off.
+interface-boundary: results/interface/boundary_provenance.json
+results/interface/boundary_provenance.json: studies/bolts/interface_invariance.py \
+        $(PKG_SOURCES) $(PIM_MODULE) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/interface_invariance.py --boundary)
+
+# Progressive slip of an elastic bolt against the grouted-bolt (shear-lag) closed form.
+shear-lag: results/interface/shear_lag_provenance.json
+results/interface/shear_lag_provenance.json: studies/bolts/shear_lag.py $(PKG_SOURCES) \
+        $(PIM_MODULE) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/shear_lag.py --rate-check)
