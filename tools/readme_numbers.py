@@ -115,6 +115,27 @@ def tunnel() -> str:
     return "\n".join(lines)
 
 
+def tunnel_key() -> str:
+    """The support study's two cases (unsupported, basic bolts), seed by seed."""
+    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
+    w = pd.read_csv(REPO / "results/tunnel/wall.csv")
+    s = s[s.study == "support"].merge(
+        w[["study", "case", "max_wall_inward_m", "crown_wall_m", "sidewall_wall_m"]],
+        on=["study", "case"], how="left")
+    lines = ["| case | seed | wall max (mm) | crown (mm) | sidewalls (mm) | largest bolt force (kN, slab) | cracks | final eq. reached | steps | wall time (min) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in s.sort_values(["support", "seed"], ascending=[False, True]).itertuples():
+        bolts = r.support == "bolts"
+        reached = "yes" if (not bolts or (r.final_bolt_unbalanced_ratio <= 1e-3)) else \
+            f"no (bolts {r.final_bolt_unbalanced_ratio:.1e})"
+        lines.append(f"| {'7 bolts, 8 m' if bolts else 'unsupported'} | {r.seed} | "
+                     f"{1e3 * r.max_wall_inward_m:.0f} | {1e3 * r.crown_wall_m:.0f} | "
+                     f"{1e3 * r.sidewall_wall_m:.0f} | "
+                     f"{r.max_bolt_force_N / 1e3:.0f} | {r.cracks:.0f} | {reached} | "
+                     f"{r.steps:.0f} | {r.wall_s / 60:.1f} |")
+    return "\n".join(lines)
+
+
 def _basic_seed1(s):
     return s[(s.study == "support") & (s.support == "bolts") & (s.seed == 1)].iloc[0]
 
@@ -182,7 +203,7 @@ def seed_spread() -> str:
 
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
-          "tunnel_grounds": tunnel_grounds,
+          "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
