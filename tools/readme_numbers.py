@@ -180,6 +180,28 @@ def tunnel_grounds() -> str:
     return "\n".join(lines)
 
 
+def ablation() -> str:
+    """Each PIM correction alone off: its largest measured effect either way
+    (results/interface/ablation.csv; effect = error off - error on, measurable as the
+    study defines it)."""
+    a = pd.read_csv(REPO / "results/interface/ablation.csv")
+    a = a[(a.corrections_off != "none")]
+    lines = ["| correction off | measurable effects | largest error it removes | largest error it adds |",
+             "|---|---|---|---|"]
+    for name, sub in a.groupby("corrections_off", sort=False):
+        m = sub[sub.measurable.astype(str) == "True"]
+
+        def pick(frame, largest):
+            if frame.empty:
+                return "-"
+            r = frame.loc[frame.error_removed.idxmax() if largest else frame.error_removed.idxmin()]
+            return (f"{abs(r.error_removed):.3f} ({r.case}: {r.metric}, "
+                    f"{r.error_all_on:.3g} -> {r.error_this_off:.3g})")
+        lines.append(f"| {name} | {len(m)} | {pick(m[m.error_removed > 0], True)} | "
+                     f"{pick(m[m.error_removed < 0], False)} |")
+    return "\n".join(lines)
+
+
 def rate_checks() -> str:
     r = pd.read_csv(REPO / "results/calibration/rate_checks.csv")
     r = r[r.packings.notna()]
@@ -204,7 +226,7 @@ def seed_spread() -> str:
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
-          "rate_checks": rate_checks, "seed_spread": seed_spread}
+          "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 
