@@ -92,17 +92,26 @@ def grc() -> str:
     return "\n".join(lines)
 
 
+def _summary_with_wall():
+    """summary.csv with the wall's convergence of each row (wall.csv) beside it."""
+    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
+    w = pd.read_csv(REPO / "results/tunnel/wall.csv")
+    return s.merge(w[["study", "case", "max_wall_inward_m", "crown_wall_m", "sidewall_wall_m",
+                      "detached"]], on=["study", "case"], how="left")
+
+
 def tunnel() -> str:
     """Every case (means over its seeds): the wall's convergence read over stretches of
     wall (wall.csv, tunnel.wall) and the particle values the runs measured (summary.csv)."""
-    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
-    w = pd.read_csv(REPO / "results/tunnel/wall.csv")
-    s = s.merge(w[["study", "case", "max_wall_inward_m", "crown_wall_m", "sidewall_wall_m",
-                   "detached"]], on=["study", "case"], how="left")
+    s = _summary_with_wall()
     lines = ["| study | case | seeds | wall max (mm) | wall crown (mm) | wall sidewalls (mm) | largest particle (mm) | detached grains | max bolt force (kN, slab) | cracks | wall time (min) |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     s["key"] = s.case.str.replace(r"_s\d+$", "", regex=True)
-    for (study, key), sub in s.groupby(["study", "key"], sort=False):
+    # A study of which only the case it shares with every table has run is listed, not
+    # tabled: its one row would repeat the basic case's.
+    keys = s.groupby("study", sort=False)["key"].nunique()
+    waiting = [study for study, n in keys.items() if n < 2]
+    for (study, key), sub in s[~s.study.isin(waiting)].groupby(["study", "key"], sort=False):
         def mm(col):
             v = sub[col].astype(float) * 1e3
             return f"{v.mean():.0f}" + (f" +- {v.std(ddof=1):.0f}" if len(v) > 1 else "")
@@ -112,16 +121,15 @@ def tunnel() -> str:
                      f"{sub.max_bolt_force_N.astype(float).mean() / 1e3:.0f} | "
                      f"{sub.cracks.astype(float).mean():.0f} | "
                      f"{sub.wall_s.astype(float).mean() / 60:.1f} |")
+    if waiting:
+        lines.append(f"\nStudies with no case of their own run yet: {', '.join(waiting)}.")
     return "\n".join(lines)
 
 
 def tunnel_key() -> str:
     """The support study's two cases (unsupported, basic bolts), seed by seed."""
-    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
-    w = pd.read_csv(REPO / "results/tunnel/wall.csv")
-    s = s[s.study == "support"].merge(
-        w[["study", "case", "max_wall_inward_m", "crown_wall_m", "sidewall_wall_m"]],
-        on=["study", "case"], how="left")
+    s = _summary_with_wall()
+    s = s[s.study == "support"]
     lines = ["| case | seed | wall max (mm) | crown (mm) | sidewalls (mm) | largest bolt force (kN, slab) | cracks | final eq. reached | steps | wall time (min) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in s.sort_values(["support", "seed"], ascending=[False, True]).itertuples():
@@ -133,6 +141,30 @@ def tunnel_key() -> str:
                      f"{1e3 * r.sidewall_wall_m:.0f} | "
                      f"{r.max_bolt_force_N / 1e3:.0f} | {r.cracks:.0f} | {reached} | "
                      f"{r.steps:.0f} | {r.wall_s / 60:.1f} |")
+    return "\n".join(lines)
+
+
+def tunnel_release() -> str:
+    """Crown and perimeter-mean inward displacement at points of the release (the release
+    curve of each case, before its final cycling: every case passes these points on the
+    same path and rate, whatever its final equilibrium did)."""
+    import json
+    cases = sorted((REPO / "results/tunnel/cases").glob("*.json"))
+    lams = (0.6, 0.9, 1.0)
+    lines = ["| case | " + " | ".join(f"crown at lambda {x:g} (mm)" for x in lams) + " | " +
+             " | ".join(f"mean at {x:g} (mm)" for x in lams) + " | final cycling (steps) | final state reached |",
+             "|---" * (2 * len(lams) + 3) + "|"]
+    for path in cases:
+        d = json.loads(path.read_text())
+        if d["name"].startswith("grc_"):
+            continue
+        rc = d["release_curve"]
+        at = [next(r for r in rc if r["lambda"] >= x - 1e-9) for x in lams]
+        st = d["stages"]["support_and_release"]
+        lines.append(f"| {d['name']} | " + " | ".join(f"{1e3 * r['crown_inward_m']:.0f}" for r in at)
+                     + " | " + " | ".join(f"{1e3 * r['mean_inward_m']:.0f}" for r in at)
+                     + f" | {st['final_equilibrium_steps']} | "
+                     + ("yes" if st["final_converged"] else "no") + " |")
     return "\n".join(lines)
 
 
@@ -226,6 +258,7 @@ def seed_spread() -> str:
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
+          "tunnel_release": tunnel_release,
           "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
