@@ -141,6 +141,8 @@ def tunnel_key() -> str:
                      f"{1e3 * r.sidewall_wall_m:.0f} | "
                      f"{r.max_bolt_force_N / 1e3:.0f} | {r.cracks:.0f} | {reached} | "
                      f"{r.steps:.0f} | {r.wall_s / 60:.1f} |")
+    lines.append("\nnan: no wall particle is left in that 30 deg sector (all fell into the "
+                 "opening). Wall times were taken with 2-5 simulations sharing 2 cores.")
     return "\n".join(lines)
 
 
