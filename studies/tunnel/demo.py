@@ -20,7 +20,6 @@ Writes results/demo/tunnel_demo.csv (one row per case), tunnel_demo.png (inward
 displacement around the perimeter, both cases) and tunnel_demo.json (both cases'
 summaries, bolts and provenance), each written then renamed.
 """
-import math
 import os
 import sys
 import time
