@@ -134,8 +134,10 @@ def tunnel_key() -> str:
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in s.sort_values(["support", "seed"], ascending=[False, True]).itertuples():
         bolts = r.support == "bolts"
-        reached = "yes" if (not bolts or (r.final_bolt_unbalanced_ratio <= 1e-3)) else \
-            f"no (bolts {r.final_bolt_unbalanced_ratio:.1e})"
+        speed = getattr(r, "final_wall_speed_m_per_s", float("nan"))
+        reached = ("yes" if r.final_settled else "no") + (
+            f" (wall {1e3 * speed:.2g} mm/s)" if speed == speed else " (no wall speed: "
+            "pre-settling run)")
         lines.append(f"| {'7 bolts, 8 m' if bolts else 'unsupported'} | {r.seed} | "
                      f"{1e3 * r.max_wall_inward_m:.0f} | {1e3 * r.crown_wall_m:.0f} | "
                      f"{1e3 * r.sidewall_wall_m:.0f} | "

@@ -30,7 +30,12 @@ Method.
   capped at 1.6e10 N/m per metre of thickness and its balls mass-scaled to run at the
   rock's step, weightless; the bolt stiffness (cap x1/3, x3) and bolt mass (factor 1/4, 4)
   studies show what this does (yade_scripts/tunnel/bolting.py).
-  Release to lambda = 1, then cycled until the unbalanced-force ratio is below 1e-3.
+  Release to lambda = 1, then cycled until the section settles (the same criterion and
+  budget for every case, yade_scripts/tunnel/settling.py): the rock mass's
+  unbalanced-force ratio below 1e-3, the wall's speed (sector medians every 15 deg,
+  detached grains left out, over 2.5 s) below 0.5 mm/s, and the bolt balls' ratio below
+  1e-3; a case that has not settled after 20,000 steps (25 s) is measured there and
+  reported as still moving, with its wall speed.
 Measured: inward displacement of the perimeter particles against angle (max, mean,
   crown, sidewalls), deformation pattern, cracks (tensile and shear), axial force and
   interface slip along every bolt, the stress release curve.

@@ -25,6 +25,7 @@ from ..common.conventions import UNIT_THICKNESS_M
 from ..common.equilibrium import EquilibriumCriterion
 from ..common.paper_data import tunnel_parameters
 from ..common.validation import require_at_least, require_non_negative, require_positive
+from .settling import SettlingCriterion
 
 BOLT_ARC_DEG = (-15.0, 195.0)
 """The arc the bolts are spread over, evenly, whatever their number (deg): the crown and
@@ -47,8 +48,8 @@ times too stiff for the rock's step; scaled to it by mass alone, each bolt ball 
 weigh 1e9 kg and the bolts' sliding on their interface springs would take about 10 s a
 swing, as long as the whole release: the crown of a reduced tunnel then moved more with
 bolts than without. Capped at 1.6e10 N/m per m (3e10 N/m in the 1.9 m slab; EA about 9e9
-N, still 20 times a 25 mm steel bar per metre), the balls weigh about 12 rock particles
-and swing in 0.4 s. The bolt stiffness study (cap x1/3, x3) shows what the cap does."""
+N, still 20 times a 25 mm steel bar per metre), each 0.3 m ball weighs about 8e5 kg (about
+50 rock particles) and the bolts swing in 0.4 s. The bolt stiffness study (cap x1/3, x3) shows what the cap does."""
 
 
 def _table2(group: str, name: str) -> float:
@@ -224,7 +225,9 @@ class StageControl:
         not steps, so that a change of time step keeps the loading rate. 12 s is about
         five periods of the domain's fundamental vertical mode (2.6 s).
     stage_equilibrium: criterion after the release to lambda_install (before the bolts).
-    final_equilibrium: criterion at lambda = 1, the state that is measured.
+    final_equilibrium: criterion at lambda = 1, the state that is measured (``settling``:
+        the rock mass's ratio, the wall's speed and the bolts' ratio, within a step budget
+        that every case shares).
     record_every_steps (-): steps between records of the release curve.
     """
     damping: float = 0.7
@@ -235,8 +238,7 @@ class StageControl:
     release_time_per_unit_s: float = 12.0
     stage_equilibrium: EquilibriumCriterion = EquilibriumCriterion(
         max_unbalanced_ratio=1e-2, check_every_steps=500, max_steps=40_000)
-    final_equilibrium: EquilibriumCriterion = EquilibriumCriterion(
-        max_unbalanced_ratio=1e-3, check_every_steps=500, min_steps=1000, max_steps=60_000)
+    final_equilibrium: SettlingCriterion = SettlingCriterion()
     record_every_steps: int = 200
 
     def __post_init__(self):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from ..common.equilibrium import EquilibriumCriterion
 from .parameters import BoltPattern, StageControl, TunnelCase, TunnelGeometry
+from .settling import SettlingCriterion
 
 QUICK_GEOMETRY = TunnelGeometry(domain_width_m=80.0, domain_depth_m=80.0,
                                 tunnel_diameter_m=16.0, overburden_m=24.0,
@@ -16,7 +17,7 @@ QUICK_GEOMETRY = TunnelGeometry(domain_width_m=80.0, domain_depth_m=80.0,
 QUICK_CONTROL = StageControl(release_time_per_unit_s=8.0,
                              geostatic=EquilibriumCriterion(1e-3, 500, 2000, 40000),
                              stage_equilibrium=EquilibriumCriterion(1e-2, 500, 0, 10000),
-                             final_equilibrium=EquilibriumCriterion(1e-3, 500, 500, 20000))
+                             final_equilibrium=SettlingCriterion(min_steps=1000, max_steps=20000))
 QUICK_BOLTS = BoltPattern(count=5, length_m=5.0)
 
 

@@ -9,11 +9,9 @@
      lambda = 1; cycling to the final criterion, the state that is measured
      (``measure``).
 The equilibrium criteria are checked on the rock mass (``measure.rock_mass_mask``):
-particles that broke away and fell into the opening are debris, not ground. Once bolts are
-in, the final state must also hold the bolts in equilibrium (the same ratio over their
-balls, ``bolts_in_equilibrium``): a mass-scaled bolt is heavy and slow, and measured while
-it still accelerates its axial force is not a static one (free ends loaded, the
-interface's axial forces not summing to zero).
+particles that broke away and fell into the opening are debris, not ground. The final
+state's criterion (``settling``) adds the wall's speed and, once bolts are in, the bolts'
+own balance, within one step budget for every case.
 The hydrostatic check records the ground reaction curve: the release stops at each of
 ``GRC_LAMBDAS`` and cycles to the stage criterion, and the mean inward displacement there
 is a point (support pressure (1 - lambda) p0, convergence) of the curve.
@@ -26,10 +24,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..analysis.cracks import CrackRecorder
-from ..common.equilibrium import movable, run_to_equilibrium, unbalanced_force_ratio
+from ..common.equilibrium import movable, run_to_equilibrium
 from ..common.guards import EnergyWatch, check_timestep, stable_timestep_s
 from ..common.progress import Progress
-from . import bolting, excavation, ground as ground_stage, measure
+from . import bolting, excavation, ground as ground_stage, measure, settling
 from .parameters import LAMBDA_INSTALL, TunnelCase
 
 GRC_LAMBDAS = (0.2, 0.4, 0.6, 0.8, 0.9)
@@ -128,20 +126,19 @@ def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None
             grc.append(_grc_point(case, opening, eq))
     excavation.release(opening, 1.0, ctl.release_time_per_unit_s, ctl.record_every_steps,
                        watch, progress, "stage 3 release to 1", on_record)
-    bolts_check = bolts_in_equilibrium(system, ctl.final_equilibrium.max_unbalanced_ratio) \
-        if system is not None else None
-    final = run_to_equilibrium(ctl.final_equilibrium, movable_ids=moving, watch=watch,
-                               progress=progress, stage="stage 3 final equilibrium",
-                               raise_if_not=False, extra_check=bolts_check)
+    bolt_ids = (np.array([i for b in system.bolts for i in b.ball_ids], dtype=np.int64)
+                if system is not None else None)
+    final = settling.run_to_settled(ctl.final_equilibrium, opening, g.mean_diameter_m, moving,
+                                    bolt_ids=bolt_ids, watch=watch, progress=progress)
     if case.hydrostatic_stress_Pa is not None:
         grc.append(_grc_point(case, opening, final))
     stages["support_and_release"] = {"steps": O.iter - iter0, "wall_s": time.time() - t0,
                                      "final_unbalanced_ratio": final["ratio"],
                                      "final_converged": final["converged"],
-                                     "final_bolt_unbalanced_ratio": (
-                                         bolts_check.ratio if bolts_check is not None
-                                         else None),
-                                     "final_equilibrium_steps": final["steps"]}
+                                     "final_bolt_unbalanced_ratio": final["bolt_ratio"],
+                                     "final_wall_speed_m_per_s": final["wall_speed_m_per_s"],
+                                     "final_equilibrium_steps": final["steps"],
+                                     "final_history": final["history"]}
     cracks.snapshot()
     O.engines = [e for e in O.engines if e.label != "tunnel_watch"]
     result = measure.measure(case, g, opening, system, cracks)
@@ -152,24 +149,6 @@ def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None
     if vtk_prefix is not None:
         measure.write_vtk(vtk_prefix, opening, system)
     return TunnelResult(case=case, stages=result_stages, grc_points=grc, **result)
-
-
-class bolts_in_equilibrium:
-    """Extra check of the final equilibrium: the unbalanced-force ratio over the bolt
-    balls (``common.equilibrium``'s measure, net force over the scene's mean contact
-    force) at most max_ratio (-)."""
-
-    def __init__(self, system, max_ratio: float):
-        self.ids = np.array([i for b in system.bolts for i in b.ball_ids], dtype=np.int64)
-        self.max_ratio = max_ratio
-        self.ratio = float("nan")
-        self.why = ""
-
-    def __call__(self) -> bool:
-        self.ratio = unbalanced_force_ratio(self.ids)
-        self.why = (f"bolt balls' unbalanced force ratio {self.ratio:.3g} above "
-                    f"{self.max_ratio:g} (-)")
-        return self.ratio <= self.max_ratio
 
 
 def _energy_bound_J(g) -> float:

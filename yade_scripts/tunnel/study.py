@@ -38,7 +38,9 @@ SUMMARY_COLUMNS = ["study", "case", "support", "n_bolts", "length_m", "overburde
 EXTRA_COLUMNS = ["sidewall_inward_m", "invert_inward_m", "cracks_tensile", "cracks_shear",
                  "cracked_radius_m", "fallen_particles", "crown_fallen_particles",
                  "bolt_mass_factor", "bolt_stiffness_cap", "release_time_s",
-                 "final_unbalanced_ratio", "final_bolt_unbalanced_ratio", "bolt_density_scale", "dt_s",
+                 "final_unbalanced_ratio", "final_bolt_unbalanced_ratio",
+                 "final_wall_speed_m_per_s", "final_settled", "final_steps",
+                 "bolt_density_scale", "dt_s",
                  "K0_mid_depth", "git_revision"]
 
 
@@ -156,6 +158,12 @@ def summary_row(study: str, data: dict) -> dict:
         "final_unbalanced_ratio")
     row["final_bolt_unbalanced_ratio"] = data["stages"]["support_and_release"].get(
         "final_bolt_unbalanced_ratio")
+    # Cases run before ``settling`` (34e2418) have no wall speed: NaN, never "settled".
+    final = data["stages"]["support_and_release"]
+    row["final_wall_speed_m_per_s"] = final.get("final_wall_speed_m_per_s", float("nan"))
+    row["final_settled"] = bool(final.get("final_converged")) and \
+        "final_wall_speed_m_per_s" in final
+    row["final_steps"] = final.get("final_equilibrium_steps")
     for k in EXTRA_COLUMNS:
         if k in s:
             row[k] = s[k]

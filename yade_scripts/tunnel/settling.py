@@ -1,0 +1,117 @@
+"""The final state's criterion: when a released tunnel counts as settled, the same for
+every case.
+
+Why a criterion of its own: the scene-wide unbalanced-force ratio (``common.equilibrium``)
+averages over 11,000 particles, most of them far from the tunnel and at rest, so it passed
+1e-3 while the crown was still coming down. Cycled 60,000 steps further, the unsupported
+basic case's kinetic energy grew from 14 kJ to 771 kJ within 8,000 steps of the ratio
+passing, and 30 perimeter particles fell (results/tunnel/equal_cycling.json). A tunnel
+engineer calls a section stable when its wall stops moving, so the final state is read at
+the wall:
+
+  settled when, checked every ``check_every_steps``, all of
+    * the rock mass's unbalanced-force ratio is at most ``max_unbalanced_ratio`` (-),
+    * the wall's speed is at most ``max_wall_speed_m_per_s`` (m/s): the largest change,
+      over the last ``window_s`` seconds, of the wall's convergence read at
+      ``PROFILE_STEP_DEG`` intervals around it (``wall``'s sector medians, detached
+      grains left out, so one falling grain does not keep a wall "moving"),
+    * with bolts, the bolt balls' unbalanced-force ratio is at most
+      ``max_unbalanced_ratio`` (-) (a mass-scaled bolt still accelerating carries no
+      static axial force);
+  or, at ``max_steps``, not settled: the state is measured there and reported as still
+  moving, with its wall speed. Every case gets the same budget, so supported and
+  unsupported cases that do not settle are compared after the same cycling.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..common.validation import require_at_least, require_positive
+from . import wall
+
+PROFILE_STEP_DEG = 15.0
+"""Spacing of the angles at which the wall's convergence is read for its speed (deg)."""
+
+
+@dataclass(frozen=True)
+class SettlingCriterion:
+    """max_unbalanced_ratio (-); max_wall_speed_m_per_s (m/s); window_s (s): the interval
+    the wall speed is measured over; check_every_steps, min_steps, max_steps (steps)."""
+    max_unbalanced_ratio: float = 1e-3
+    max_wall_speed_m_per_s: float = 5e-4
+    window_s: float = 2.5
+    check_every_steps: int = 500
+    min_steps: int = 2000
+    max_steps: int = 20_000
+
+    def __post_init__(self):
+        require_positive("max_unbalanced_ratio", self.max_unbalanced_ratio, "(-)")
+        require_positive("max_wall_speed_m_per_s", self.max_wall_speed_m_per_s, "m/s")
+        require_positive("window_s", self.window_s, "s")
+        require_at_least("check_every_steps", self.check_every_steps, 1, "(steps)")
+        require_at_least("min_steps", self.min_steps, 0, "(steps)")
+        require_at_least("max_steps", self.max_steps, 1, "(steps)")
+
+
+def wall_profile_m(angle_deg, inward_m, fallen, mean_diameter_m: float) -> np.ndarray:
+    """The wall's convergence (m) at 0, PROFILE_STEP_DEG, ... deg: ``wall``'s sector
+    medians, detached grains left out (NaN where a sector holds no wall)."""
+    keep = ~wall.detached(angle_deg, inward_m, fallen, mean_diameter_m)
+    return np.array([wall.sector_median_m(angle_deg, inward_m, keep, c)
+                     for c in np.arange(0.0, 360.0, PROFILE_STEP_DEG)])
+
+
+def wall_speed_m_per_s(history, window_s: float) -> float:
+    """Largest speed (m/s) of the wall profile between the last record and the latest one
+    at least window_s (s) before it; history: [(time_s, profile)]. NaN while the records
+    do not span a window."""
+    if not history:
+        return math.nan
+    t_now, p_now = history[-1]
+    older = [(t, p) for t, p in history[:-1] if t <= t_now - window_s]
+    if not older:
+        return math.nan
+    t_then, p_then = older[-1]
+    change = np.abs(np.asarray(p_now) - np.asarray(p_then))
+    if np.all(np.isnan(change)):
+        return math.nan
+    return float(np.nanmax(change) / (t_now - t_then))
+
+
+def run_to_settled(criterion: SettlingCriterion, opening, mean_diameter_m: float, moving,
+                   bolt_ids=None, watch=None, progress=None,
+                   stage: str = "stage 3 final equilibrium") -> dict:
+    """Cycle until the criterion holds or max_steps (module docstring). moving: callable
+    returning the rock mass's movable ids. Returns {'steps', 'ratio', 'bolt_ratio',
+    'wall_speed_m_per_s', 'converged', 'history': [(steps, ratio, wall speed)]}."""
+    from yade import O
+    from ..common.equilibrium import unbalanced_force_ratio
+    from . import excavation, measure
+    start, profiles, history = O.iter, [], []
+    while True:
+        O.run(criterion.check_every_steps, True)
+        if watch is not None:
+            watch.raise_if_tripped()
+        done = O.iter - start
+        ratio = unbalanced_force_ratio(moving)
+        u = excavation.inward_displacement_m(opening)
+        fallen = (~measure.in_rock_mass(opening.perimeter_ids, opening.rock_ids)) & \
+            (u > measure.FALLEN_DISPLACEMENT_DIAMETERS * mean_diameter_m)
+        profiles.append((O.time, wall_profile_m(opening.perimeter_angles_deg(), u, fallen,
+                                                mean_diameter_m)))
+        speed = wall_speed_m_per_s(profiles, criterion.window_s)
+        bolt_ratio = unbalanced_force_ratio(bolt_ids) if bolt_ids is not None else None
+        history.append((done, ratio, speed))
+        if progress is not None:
+            progress.update(stage, done, criterion.max_steps,
+                            f"unbalanced ratio {ratio:.2e}, wall speed {speed * 1e3:.3g} mm/s"
+                            + (f", bolts {bolt_ratio:.2e}" if bolt_ratio is not None else ""))
+        ok = (done >= criterion.min_steps and ratio <= criterion.max_unbalanced_ratio
+              and speed <= criterion.max_wall_speed_m_per_s
+              and (bolt_ratio is None or bolt_ratio <= criterion.max_unbalanced_ratio))
+        if ok or done >= criterion.max_steps:
+            return {"steps": done, "ratio": ratio, "bolt_ratio": bolt_ratio,
+                    "wall_speed_m_per_s": speed, "converged": bool(ok), "history": history}
