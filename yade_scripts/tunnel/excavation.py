@@ -129,12 +129,14 @@ def inward_displacement_m(opening: Opening) -> np.ndarray:
 
 
 def crown_and_mean_inward_m(opening: Opening, window_deg: float = 15.0) -> tuple:
-    """(crown, mean) inward displacement (m): the crown is the mean over the perimeter
-    particles within window_deg of 90 deg."""
+    """(crown, mean) inward displacement (m): the crown is the median over the perimeter
+    particles within window_deg of 90 deg (a median, so that one grain dropping into the
+    opening, 1.9 m in a few steps, does not read as the crown: ``wall``), the mean is over
+    every perimeter particle."""
     u = inward_displacement_m(opening)
     a = opening.perimeter_angles_deg()
     crown = np.abs(a - 90.0) <= window_deg
-    return float(np.mean(u[crown])) if crown.any() else float("nan"), float(np.mean(u))
+    return float(np.median(u[crown])) if crown.any() else float("nan"), float(np.mean(u))
 
 
 def release(opening: Opening, lam_to: float, time_per_unit_s: float, record_every: int,
