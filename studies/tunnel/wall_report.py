@@ -25,17 +25,9 @@ import pandas as pd  # noqa: E402
 
 from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
 from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
-from yade_scripts.rock.materials import load_material  # noqa: E402
-from yade_scripts.tunnel import wall  # noqa: E402
+from yade_scripts.tunnel import study, wall  # noqa: E402
 
 OUT = REPO / "results" / "tunnel"
-
-
-def mean_diameter_m(case: str) -> float:
-    """The case's particle size (m): its geometry's, or (None) its material's."""
-    p = json.loads((OUT / "cases" / f"{case}.json").read_text())["parameters"]
-    return float(p["geometry"]["mean_diameter_m"] or
-                 load_material(p["material"]).mean_diameter_m)
 
 
 def main():
@@ -44,8 +36,10 @@ def main():
     summary = pd.read_csv(OUT / "summary.csv")
     rows = []
     for case, p in perimeter.groupby("case", sort=False):
+        d = study.case_mean_diameter_m(
+            json.loads((OUT / "cases" / f"{case}.json").read_text()))
         w = wall.wall_convergence(p.angle_deg.to_numpy(), p.inward_m.to_numpy(),
-                                  p.fallen.astype(bool).to_numpy(), mean_diameter_m(case))
+                                  p.fallen.astype(bool).to_numpy(), d)
         for r in summary[summary.case == case].itertuples():
             rows.append({"study": r.study, "case": case, "seed": r.seed,
                          **{k: v for k, v in w.items()},

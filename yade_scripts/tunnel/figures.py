@@ -102,8 +102,12 @@ def case_figures(data: dict, raw, directory):
 
 def study_figure(study: str, parameter: str, unit: str, series: dict, path):
     """series: {label: [(value, [stored case of each seed])]}. Left: inward displacement
-    around the perimeter (seed 1 of each value), polar; right: maximum inward
-    displacement against the value, every seed and the mean +- std."""
+    around the perimeter (seed 1 of each value), polar; right: the wall's maximum
+    convergence (``wall``: sector medians, detached grains left out) against the value,
+    every seed (filled: settled, hollow: still moving, ``settling``) and the mean +-
+    std."""
+    from . import wall
+    from .study import case_mean_diameter_m, case_wall
     plt = _plt()
     fig = plt.figure(figsize=(12, 5))
     a = fig.add_subplot(1, 2, 1, projection="polar")
@@ -115,27 +119,34 @@ def study_figure(study: str, parameter: str, unit: str, series: dict, path):
         xs, means, stds = [], [], []
         for value, seeds in sorted(cases, key=lambda c: c[0] if numeric else str(c[0])):
             per = seeds[0]["perimeter"]
-            t = np.radians(per["angle_deg"])
-            u = np.asarray(per["inward_m"]) * 1e3
+            # The wall only: grains detached from it (``wall``) are debris in the opening.
+            keep = ~wall.detached(per["angle_deg"], per["inward_m"], per["fallen"],
+                                  case_mean_diameter_m(seeds[0]))
+            t = np.radians(np.asarray(per["angle_deg"])[keep])
+            u = np.asarray(per["inward_m"])[keep] * 1e3
             o = np.argsort(t)
             a.plot(np.r_[t[o], t[o][:1]], np.r_[u[o], u[o][:1]], lw=1.1,
                    label=f"{label + ' ' if label else ''}{value}")
-            m = [d["summary"]["max_inward_m"] * 1e3 for d in seeds]
+            walls = [case_wall(d) for d in seeds]
+            m = [w["max_wall_inward_m"] * 1e3 for w in walls]
             x = value if numeric else labels.index(value)
             xs.append(x)
             means.append(float(np.mean(m)))
             stds.append(float(np.std(m, ddof=1)) if len(m) > 1 else 0.0)
-            b.plot([x] * len(m), m, "k.", alpha=0.5)
+            for mm, w in zip(m, walls):
+                # Filled: the section settled; hollow: still moving after the budget.
+                b.plot([x], [mm], "ko", ms=4, alpha=0.6,
+                       mfc="k" if w["settled"] else "none")
         b.errorbar(xs, means, yerr=stds, fmt="o-", capsize=4,
                    label=(label + ": " if label else "") + "mean of the seeds (+- std)")
     if not numeric:
         b.set_xticks(range(len(labels)))
         b.set_xticklabels([str(x) for x in labels])
-    a.set_title(f"{study}: inward displacement (mm), seed 1", fontsize=9)
+    a.set_title(f"{study}: wall's inward displacement (mm), seed 1", fontsize=9)
     a.legend(fontsize=6, loc="lower left", bbox_to_anchor=(-0.2, -0.2), title=parameter)
     b.set(xlabel=f"{parameter} ({unit})" if unit else parameter,
-          ylabel="maximum inward displacement (mm)",
-          title=f"{study}: maximum inward displacement (dots: seeds)")
+          ylabel="wall's maximum convergence (mm)",
+          title=f"{study} (dots: seeds; hollow: not settled)")
     b.legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, path)

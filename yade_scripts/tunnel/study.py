@@ -40,6 +40,7 @@ EXTRA_COLUMNS = ["sidewall_inward_m", "invert_inward_m", "cracks_tensile", "crac
                  "bolt_mass_factor", "bolt_stiffness_cap", "release_time_s",
                  "final_unbalanced_ratio", "final_bolt_unbalanced_ratio",
                  "final_wall_speed_m_per_s", "final_settled", "final_steps",
+                 "max_wall_inward_m", "crown_wall_m", "sidewall_wall_m",
                  "bolt_density_scale", "dt_s",
                  "K0_mid_depth", "git_revision"]
 
@@ -164,12 +165,35 @@ def summary_row(study: str, data: dict) -> dict:
     row["final_settled"] = bool(final.get("final_converged")) and \
         "final_wall_speed_m_per_s" in final
     row["final_steps"] = final.get("final_equilibrium_steps")
+    w = case_wall(data)
+    for k in ("max_wall_inward_m", "crown_wall_m", "sidewall_wall_m"):
+        row[k] = w[k]
     for k in EXTRA_COLUMNS:
         if k in s:
             row[k] = s[k]
     row["K0_mid_depth"] = data["ground"].get("K0_mid_depth")
     row["git_revision"] = data.get("git_revision")
     return row
+
+
+def case_mean_diameter_m(data: dict) -> float:
+    """A stored case's particle size (m): its geometry's, or (None) its material's."""
+    from ..rock.materials import load_material
+    p = data["parameters"]
+    return float(p["geometry"]["mean_diameter_m"] or
+                 load_material(p["material"]).mean_diameter_m)
+
+
+def case_wall(data: dict) -> dict:
+    """A stored case's wall convergence over stretches of wall (``wall``), and whether
+    its final state settled (``settling``; False for runs made before it)."""
+    from . import wall
+    per = data["perimeter"]
+    out = wall.wall_convergence(np.asarray(per["angle_deg"]), np.asarray(per["inward_m"]),
+                                np.asarray(per["fallen"], bool), case_mean_diameter_m(data))
+    final = data["stages"]["support_and_release"]
+    out["settled"] = bool(final.get("final_converged")) and "final_wall_speed_m_per_s" in final
+    return out
 
 
 def perimeter_rows(data: dict) -> list:
