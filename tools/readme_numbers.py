@@ -93,11 +93,32 @@ def grc() -> str:
 
 
 def _summary_with_wall():
-    """summary.csv with the wall's convergence of each row (wall.csv) beside it."""
+    """summary.csv with the wall's convergence of each row (wall.csv) beside it (summary
+    rows made since the wall reading carry it themselves)."""
     s = pd.read_csv(REPO / "results/tunnel/summary.csv")
     w = pd.read_csv(REPO / "results/tunnel/wall.csv")
-    return s.merge(w[["study", "case", "max_wall_inward_m", "crown_wall_m", "sidewall_wall_m",
-                      "detached"]], on=["study", "case"], how="left")
+    cols = [c for c in ("max_wall_inward_m", "crown_wall_m", "sidewall_wall_m", "detached")
+            if c not in s.columns]
+    return s.merge(w[["study", "case"] + cols], on=["study", "case"], how="left")
+
+
+def _case(name: str) -> dict:
+    import json
+    return json.loads((REPO / "results/tunnel/cases" / f"{name}.json").read_text())
+
+
+def _release_at(data: dict, lam: float) -> dict:
+    """The release curve's record at the first lambda >= lam."""
+    return next(r for r in data["release_curve"] if r["lambda"] >= lam - 1e-9)
+
+
+def _final_state(data: dict) -> str:
+    """'settled' / 'moving, X mm/s' (``tunnel.settling``), or a pre-settling run's."""
+    st = data["stages"]["support_and_release"]
+    speed = st.get("final_wall_speed_m_per_s")
+    if speed is None:
+        return "pre-settling run"
+    return "settled" if st["final_converged"] else f"moving, {1e3 * speed:.0f} mm/s"
 
 
 def tunnel() -> str:
@@ -130,14 +151,11 @@ def tunnel_key() -> str:
     """The support study's two cases (unsupported, basic bolts), seed by seed."""
     s = _summary_with_wall()
     s = s[s.study == "support"]
-    lines = ["| case | seed | wall max (mm) | crown (mm) | sidewalls (mm) | largest bolt force (kN, slab) | cracks | final eq. reached | steps | wall time (min) |",
+    lines = ["| case | seed | wall max (mm) | crown (mm) | sidewalls (mm) | largest bolt force (kN, slab) | cracks | final state | steps | wall time (min) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in s.sort_values(["support", "seed"], ascending=[False, True]).itertuples():
         bolts = r.support == "bolts"
-        speed = getattr(r, "final_wall_speed_m_per_s", float("nan"))
-        reached = ("yes" if r.final_settled else "no") + (
-            f" (wall {1e3 * speed:.2g} mm/s)" if speed == speed else " (no wall speed: "
-            "pre-settling run)")
+        reached = _final_state(_case(r.case))
         lines.append(f"| {'7 bolts, 8 m' if bolts else 'unsupported'} | {r.seed} | "
                      f"{1e3 * r.max_wall_inward_m:.0f} | {1e3 * r.crown_wall_m:.0f} | "
                      f"{1e3 * r.sidewall_wall_m:.0f} | "
@@ -151,24 +169,63 @@ def tunnel_key() -> str:
 def tunnel_release() -> str:
     """Crown and perimeter-mean inward displacement at points of the release (the release
     curve of each case, before its final cycling: every case passes these points on the
-    same path and rate, whatever its final equilibrium did)."""
-    import json
+    same path and rate, whatever its final state did)."""
     cases = sorted((REPO / "results/tunnel/cases").glob("*.json"))
     lams = (0.6, 0.9, 1.0)
     lines = ["| case | " + " | ".join(f"crown at lambda {x:g} (mm)" for x in lams) + " | " +
-             " | ".join(f"mean at {x:g} (mm)" for x in lams) + " | final cycling (steps) | final state reached |",
-             "|---" * (2 * len(lams) + 3) + "|"]
+             " | ".join(f"mean at {x:g} (mm)" for x in lams) + " | final cycling (steps) | final state | fallen perimeter particles |",
+             "|---" * (2 * len(lams) + 4) + "|"]
     for path in cases:
-        d = json.loads(path.read_text())
+        d = _case(path.stem)
         if d["name"].startswith("grc_"):
             continue
-        rc = d["release_curve"]
-        at = [next(r for r in rc if r["lambda"] >= x - 1e-9) for x in lams]
+        at = [_release_at(d, x) for x in lams]
         st = d["stages"]["support_and_release"]
         lines.append(f"| {d['name']} | " + " | ".join(f"{1e3 * r['crown_inward_m']:.0f}" for r in at)
                      + " | " + " | ".join(f"{1e3 * r['mean_inward_m']:.0f}" for r in at)
-                     + f" | {st['final_equilibrium_steps']} | "
-                     + ("yes" if st["final_converged"] else "no") + " |")
+                     + f" | {st['final_equilibrium_steps']} | {_final_state(d)} | "
+                     + f"{d['summary']['fallen_particles']} |")
+    return "\n".join(lines) + ("\n\nCases run before the settling criterion (commit "
+                               "34e2418) show 'pre-settling run'; their crown is the mean "
+                               "of its sector, since then the median.")
+
+
+EFFECT_STUDIES = (("length", "length_m", "m"), ("number", "n_bolts", "bolts"),
+                  ("overburden", "overburden_m", "m"), ("friction", "mu", ""),
+                  ("normal_stiffness", "kn", "N/m^3"), ("shear_stiffness", "ks", "N/m^3"),
+                  ("lambda_install", "lambda_install", ""))
+
+
+def tunnel_effects() -> str:
+    """Each parametric study's cases at seed 1: along the release (crown and mean at
+    lambda 0.9 and 1, against the unsupported case of the same overburden and seed) and
+    the final state (the wall's maximum, settled or not, fallen perimeter particles)."""
+    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
+    s = s[s.seed == 1]
+    none = {r.overburden_m: _case(r.case) for r in
+            s[s.support == "none"].drop_duplicates("case").itertuples()
+            if "_cyc" not in r.case and "_rel" not in r.case}
+    lines = ["| study | value | crown at 0.9 (mm) | vs unsupported | mean at 0.9 (mm) | vs unsupported | crown at 1 (mm) | vs unsupported | final wall max (mm) | final state | fallen | largest bolt force (kN, slab) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for study, column, unit in EFFECT_STUDIES:
+        sub = s[(s.study == study) & (s.support == "bolts")].sort_values(column)
+        if sub[column].nunique() < 2:
+            continue
+        for r in sub.itertuples():
+            d = _case(r.case)
+            ref = none.get(r.overburden_m)
+
+            def vs(lam, key):
+                if ref is None:
+                    return "-"
+                return _pct(_release_at(d, lam)[key] / _release_at(ref, lam)[key] - 1.0)
+            wall = getattr(r, "max_wall_inward_m", float("nan"))
+            lines.append(f"| {study} | {getattr(r, column):g} {unit} | "
+                         f"{1e3 * _release_at(d, 0.9)['crown_inward_m']:.0f} | {vs(0.9, 'crown_inward_m')} | "
+                         f"{1e3 * _release_at(d, 0.9)['mean_inward_m']:.0f} | {vs(0.9, 'mean_inward_m')} | "
+                         f"{1e3 * _release_at(d, 1.0)['crown_inward_m']:.0f} | {vs(1.0, 'crown_inward_m')} | "
+                         f"{1e3 * wall:.0f} | {_final_state(d)} | {r.fallen_particles} | "
+                         f"{r.max_bolt_force_N / 1e3:.0f} |")
     return "\n".join(lines)
 
 
@@ -177,21 +234,25 @@ def _basic_seed1(s):
 
 
 def tunnel_means() -> str:
-    """The time-step means and the release rate against the basic case (seed 1)."""
-    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
+    """The time-step means and the release rate against the basic case (seed 1): along
+    the release (crown and mean at lambda = 1) and at the final state (the wall's
+    maximum)."""
+    s = _summary_with_wall()
     base = _basic_seed1(s)
-    lines = ["| check | value | max inward (mm) | change | mean inward (mm) | change | crown (mm) | change | largest bolt force (kN, slab) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    b = _case(base.case)
+    lines = ["| check | value | crown at lambda 1 (mm) | change | mean at lambda 1 (mm) | change | final wall max (mm) | change | final state | largest bolt force (kN, slab) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for study, column, unit in (("bolt_mass", "bolt_mass_factor", "x"),
                                 ("bolt_stiffness", "bolt_stiffness_cap", "N/m per m"),
                                 ("release_rate", "release_time_s", "s per unit lambda")):
         for r in s[s.study == study].sort_values(column).itertuples():
-            def ch(col):
-                return _pct(getattr(r, col) / base[col] - 1.0)
-            lines.append(f"| {study} | {getattr(r, column):g} {unit} | {1e3 * r.max_inward_m:.0f} | "
-                         f"{ch('max_inward_m')} | {1e3 * r.mean_inward_m:.0f} | {ch('mean_inward_m')} | "
-                         f"{1e3 * r.crown_inward_m:.0f} | {ch('crown_inward_m')} | "
-                         f"{r.max_bolt_force_N / 1e3:.0f} |")
+            d = _case(r.case)
+            at, at0 = _release_at(d, 1.0), _release_at(b, 1.0)
+            lines.append(f"| {study} | {getattr(r, column):g} {unit} | "
+                         f"{1e3 * at['crown_inward_m']:.0f} | {_pct(at['crown_inward_m'] / at0['crown_inward_m'] - 1)} | "
+                         f"{1e3 * at['mean_inward_m']:.0f} | {_pct(at['mean_inward_m'] / at0['mean_inward_m'] - 1)} | "
+                         f"{1e3 * r.max_wall_inward_m:.0f} | {_pct(r.max_wall_inward_m / base.max_wall_inward_m - 1)} | "
+                         f"{_final_state(d)} | {r.max_bolt_force_N / 1e3:.0f} |")
     return "\n".join(lines)
 
 
@@ -262,7 +323,7 @@ def seed_spread() -> str:
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
-          "tunnel_release": tunnel_release,
+          "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
           "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
