@@ -40,6 +40,8 @@ Measured: inward displacement of the perimeter particles against angle (max, mea
   crown, sidewalls), deformation pattern, cracks (tensile and shear), axial force and
   interface slip along every bolt, the stress release curve.
 Studies (one yade-batch table each, studies/tunnel/<study>.table): support (none, basic),
+  shallow (none, basic at 30 m overburden: a cover under which the ground may stand, to
+  see the bolts act on a wall that settles),
   bolt length 6-14 m, number 7-13, overburden 70-120 m (bolted and unsupported),
   interface friction 0.5-1.83, normal stiffness 1e8-9e9 N/m^3, shear stiffness 1e7-9e7
   N/m^3, lambda_install 0-0.9; the two time-step means, bolt stiffness cap and bolt
@@ -71,6 +73,7 @@ TABLES = REPO / "studies" / "tunnel"
 STUDIES = {
     # study: (table column it varies, unit, legend title)
     "support": ("support", "", "support"),
+    "shallow": ("support", "", "support at 30 m overburden"),
     "length": ("length_m", "m", "bolt length"),
     "number": ("n_bolts", "-", "number of bolts"),
     "overburden": ("overburden_m", "m", "overburden"),
@@ -83,7 +86,7 @@ STUDIES = {
     "release_rate": ("release_time_s", "s", "release time per unit lambda"),
     "resolution": ("mean_diameter_m", "m", "mean particle diameter (0: 1.9 m)"),
 }
-KEY_CASES = ("support",)
+KEY_CASES = ("support", "shallow")
 """Studies whose cases get their own figures (deformation, cracks, bolts)."""
 
 

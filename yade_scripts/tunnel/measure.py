@@ -162,6 +162,12 @@ def measure(case, ground, opening, system, cracks) -> dict:
         "cracks_tensile": int(np.sum(new["kind"] == "tensile")),
         "cracks_shear": int(np.sum(new["kind"] == "shear")),
         "cracked_radius_m": radius_cracked,
+        # The ring rule's evidence: cracked fraction of the bonds per ring of one mean
+        # diameter from the wall (the radius above is where it first drops below
+        # CRACKED_RING_FRACTION).
+        "cracked_fraction_by_ring": [float(x) for x in ring_profile(
+            new, cracks.bond_midpoints(), opening.centre, opening.radius_m,
+            ground.mean_diameter_m, rings=15)["fraction"]],
         "particles": int(len(opening.rock_ids)),
         "perimeter_particles": int(len(opening.perimeter_ids)),
         "fallen_particles": int(fallen.sum()),
