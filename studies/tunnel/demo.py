@@ -50,8 +50,7 @@ def main():
         O.reset()
         s = result.summary
         p = result.perimeter
-        w = wall.wall_convergence(p["angle_deg"], p["inward_m"], p["fallen"],
-                                  case.geometry.mean_diameter_m)
+        w = wall.geometric_wall(p["angle_deg"], p["inward_m"], case.geometry.mean_diameter_m)
         rows.append({"case": label, "particles": s["particles"],
                      "max_wall_inward_m": w["max_wall_inward_m"],
                      "crown_wall_m": w["crown_wall_m"], "sidewall_wall_m": w["sidewall_wall_m"],

@@ -2,9 +2,9 @@
 
 Method. Every stored case's perimeter (results/tunnel/perimeter.csv: the inward
 displacement of each perimeter particle against angle, fallen particles marked) is read by
-yade_scripts/tunnel/wall.py: a particle standing out of its +-15 deg stretch of wall by more
-than half a mean diameter (a grain dropped into the opening, still bonded to a neighbour) or
-fallen is detached; the wall's convergence at an angle is the median of its stretch; the
+yade_scripts/tunnel/wall.py (``geometric_wall``): a particle standing out of its +-15 deg
+stretch of wall by more than half a mean diameter (a grain dropped into the opening) is
+detached, whatever its bonds (a crushed crown held by bolts is still the wall); the wall's convergence at an angle is the median of its stretch; the
 maximum, crown, sidewall and invert values follow. The particle values the run measured
 (summary.csv: max_inward_m, crown_inward_m, sector means) are kept beside them: where the
 two differ, a detached grain decided the particle value.
@@ -38,8 +38,7 @@ def main():
     for case, p in perimeter.groupby("case", sort=False):
         d = study.case_mean_diameter_m(
             json.loads((OUT / "cases" / f"{case}.json").read_text()))
-        w = wall.wall_convergence(p.angle_deg.to_numpy(), p.inward_m.to_numpy(),
-                                  p.fallen.astype(bool).to_numpy(), d)
+        w = wall.geometric_wall(p.angle_deg.to_numpy(), p.inward_m.to_numpy(), d)
         for r in summary[summary.case == case].itertuples():
             rows.append({"study": r.study, "case": case, "seed": r.seed,
                          **{k: v for k, v in w.items()},

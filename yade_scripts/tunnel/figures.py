@@ -120,8 +120,8 @@ def study_figure(study: str, parameter: str, unit: str, series: dict, path):
         for value, seeds in sorted(cases, key=lambda c: c[0] if numeric else str(c[0])):
             per = seeds[0]["perimeter"]
             # The wall only: grains detached from it (``wall``) are debris in the opening.
-            keep = ~wall.detached(per["angle_deg"], per["inward_m"], per["fallen"],
-                                  case_mean_diameter_m(seeds[0]))
+            keep = ~wall.geometric_detached(per["angle_deg"], per["inward_m"],
+                                            case_mean_diameter_m(seeds[0]))
             t = np.radians(np.asarray(per["angle_deg"])[keep])
             u = np.asarray(per["inward_m"])[keep] * 1e3
             o = np.argsort(t)

@@ -13,8 +13,9 @@ the wall:
     * the rock mass's unbalanced-force ratio is at most ``max_unbalanced_ratio`` (-),
     * the wall's speed is at most ``max_wall_speed_m_per_s`` (m/s): the largest change,
       over the last ``window_s`` seconds, of the wall's convergence read at
-      ``PROFILE_STEP_DEG`` intervals around it (``wall``'s sector medians, detached
-      grains left out, so one falling grain does not keep a wall "moving"),
+      ``PROFILE_STEP_DEG`` intervals around it (``wall``'s sector medians, grains
+      detached from the wall's geometry left out, so one falling grain does not keep a
+      wall "moving"),
     * with bolts, the bolt balls' unbalanced-force ratio is at most
       ``max_unbalanced_ratio`` (-) (a mass-scaled bolt still accelerating carries no
       static axial force);
@@ -56,10 +57,11 @@ class SettlingCriterion:
         require_at_least("max_steps", self.max_steps, 1, "(steps)")
 
 
-def wall_profile_m(angle_deg, inward_m, fallen, mean_diameter_m: float) -> np.ndarray:
+def wall_profile_m(angle_deg, inward_m, mean_diameter_m: float) -> np.ndarray:
     """The wall's convergence (m) at 0, PROFILE_STEP_DEG, ... deg: ``wall``'s sector
-    medians, detached grains left out (NaN where a sector holds no wall)."""
-    keep = ~wall.detached(angle_deg, inward_m, fallen, mean_diameter_m)
+    medians, detached grains left out (``wall.geometric_detached``; NaN where a sector
+    holds no wall)."""
+    keep = ~wall.geometric_detached(angle_deg, inward_m, mean_diameter_m)
     return np.array([wall.sector_median_m(angle_deg, inward_m, keep, c)
                      for c in np.arange(0.0, 360.0, PROFILE_STEP_DEG)])
 
@@ -89,7 +91,7 @@ def run_to_settled(criterion: SettlingCriterion, opening, mean_diameter_m: float
     'wall_speed_m_per_s', 'converged', 'history': [(steps, ratio, wall speed)]}."""
     from yade import O
     from ..common.equilibrium import unbalanced_force_ratio
-    from . import excavation, measure
+    from . import excavation
     start, profiles, history = O.iter, [], []
     while True:
         O.run(criterion.check_every_steps, True)
@@ -98,9 +100,7 @@ def run_to_settled(criterion: SettlingCriterion, opening, mean_diameter_m: float
         done = O.iter - start
         ratio = unbalanced_force_ratio(moving)
         u = excavation.inward_displacement_m(opening)
-        fallen = (~measure.in_rock_mass(opening.perimeter_ids, opening.rock_ids)) & \
-            (u > measure.FALLEN_DISPLACEMENT_DIAMETERS * mean_diameter_m)
-        profiles.append((O.time, wall_profile_m(opening.perimeter_angles_deg(), u, fallen,
+        profiles.append((O.time, wall_profile_m(opening.perimeter_angles_deg(), u,
                                                 mean_diameter_m)))
         speed = wall_speed_m_per_s(profiles, criterion.window_s)
         bolt_ratio = unbalanced_force_ratio(bolt_ids) if bolt_ids is not None else None

@@ -189,8 +189,8 @@ def case_wall(data: dict) -> dict:
     its final state settled (``settling``; False for runs made before it)."""
     from . import wall
     per = data["perimeter"]
-    out = wall.wall_convergence(np.asarray(per["angle_deg"]), np.asarray(per["inward_m"]),
-                                np.asarray(per["fallen"], bool), case_mean_diameter_m(data))
+    out = wall.geometric_wall(np.asarray(per["angle_deg"]), np.asarray(per["inward_m"]),
+                              case_mean_diameter_m(data))
     final = data["stages"]["support_and_release"]
     out["settled"] = bool(final.get("final_converged")) and "final_wall_speed_m_per_s" in final
     return out

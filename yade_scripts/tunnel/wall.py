@@ -75,3 +75,21 @@ def wall_convergence(angle_deg, inward_m, fallen, mean_diameter_m: float) -> dic
                                                  sector_median_m(a, u, keep, 180.0)])),
             "invert_wall_m": sector_median_m(a, u, keep, 270.0),
             "mean_wall_m": float(np.mean(u[keep])), "detached": int(gone.sum())}
+
+
+def geometric_detached(angle_deg, inward_m, mean_diameter_m: float) -> np.ndarray:
+    """``detached`` from the wall's geometry alone, with no bonding information: what
+    the tunnel's readers use. Why: in a squeezing or bolted wall the perimeter ring is
+    crushed, its bonds broken, and it still is the wall: in the basic case the bolts held a
+    crown of unbonded grains 1.7-1.9 m in, which a bond-based rule counted as fallen,
+    leaving no crown to read. A grain that drops out of its stretch of wall stands out of
+    the sector median and is detached all the same; a whole crown that caves in reads as
+    the crown's convergence, metres, which is what it is."""
+    return detached(angle_deg, inward_m, np.zeros(len(np.asarray(angle_deg)), bool),
+                    mean_diameter_m)
+
+
+def geometric_wall(angle_deg, inward_m, mean_diameter_m: float) -> dict:
+    """``wall_convergence`` from the wall's geometry alone (``geometric_detached``)."""
+    return wall_convergence(angle_deg, inward_m, np.zeros(len(np.asarray(angle_deg)), bool),
+                            mean_diameter_m)

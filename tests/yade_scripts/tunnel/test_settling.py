@@ -15,8 +15,8 @@ ANGLES = np.arange(0.0, 360.0, 6.0)   # 60 perimeter particles, five per 30 deg 
 
 def test_creeping_wall_reads_its_rate():
     # Every grain of the wall moves inwards at 2 mm/s: the profile's speed is 2 mm/s.
-    hist = [(t, wall_profile_m(ANGLES, np.full(ANGLES.size, 0.5 + 2e-3 * t),
-                               np.zeros(ANGLES.size, bool), D)) for t in np.arange(0, 6, 0.5)]
+    hist = [(t, wall_profile_m(ANGLES, np.full(ANGLES.size, 0.5 + 2e-3 * t), D))
+            for t in np.arange(0, 6, 0.5)]
     assert wall_speed_m_per_s(hist, 2.5) == pytest.approx(2e-3, rel=1e-9)
 
 
@@ -26,7 +26,7 @@ def test_one_falling_grain_does_not_move_the_wall():
         v = np.full(ANGLES.size, 0.5)
         v[15] += 1.0 * t
         return v
-    hist = [(t, wall_profile_m(ANGLES, u(t), np.zeros(ANGLES.size, bool), D))
+    hist = [(t, wall_profile_m(ANGLES, u(t), D))
             for t in np.arange(0, 6, 0.5)]
     assert wall_speed_m_per_s(hist, 2.5) < 1e-12
     # A whole sector coming down does move it.
@@ -34,7 +34,7 @@ def test_one_falling_grain_does_not_move_the_wall():
         v = np.full(ANGLES.size, 0.5)
         v[12:19] += 0.1 * t
         return v
-    hist = [(t, wall_profile_m(ANGLES, sector(t), np.zeros(ANGLES.size, bool), D))
+    hist = [(t, wall_profile_m(ANGLES, sector(t), D))
             for t in np.arange(0, 6, 0.5)]
     assert wall_speed_m_per_s(hist, 2.5) == pytest.approx(0.1, rel=1e-9)
 

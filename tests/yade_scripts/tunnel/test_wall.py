@@ -71,3 +71,14 @@ def test_fallen_particles_are_left_out_and_bad_input_refused():
         wall.detached(ANGLES, u, fallen, 0.0)
     with pytest.raises(ValueError, match="one value per particle"):
         wall.wall_convergence(ANGLES[:-1], u, fallen, D)
+
+
+def test_geometric_wall_keeps_a_crushed_crown():
+    # A crown of unbonded grains held 1.8 m in (the bolted basic case): without bonding
+    # information it is the wall, and its convergence is read; a bond rule would drop it.
+    a = np.arange(0.0, 360.0, 10.0)
+    u = np.where(np.abs(a - 90.0) <= 30.0, 1.8, 0.3)
+    w = wall.geometric_wall(a, u, 1.9)
+    assert w["crown_wall_m"] == pytest.approx(1.8)
+    assert w["max_wall_inward_m"] == pytest.approx(1.8)
+    assert np.isnan(wall.wall_convergence(a, u, np.abs(a - 90.0) <= 30.0, 1.9)["crown_wall_m"])
