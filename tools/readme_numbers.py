@@ -277,6 +277,26 @@ def tunnel_grounds() -> str:
     return "\n".join(lines)
 
 
+def tunnel_kirsch() -> str:
+    """The elastic (Kirsch) tangential stress at the crown and the sidewalls of the
+    unsupported opening for each seed's measured K0, at the tunnel centre's depth, against
+    the calibrated rock's strengths: why the wall fails where it does."""
+    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
+    m = pd.read_csv(REPO / "results/calibration/materials.csv")
+    rock = m[m.material == "tunnel_rock"].set_index("property").achieved.astype(float)
+    ucs, tensile = rock["ucs"], rock["tensile_strength"]
+    lines = ["| seed | K0 | overburden (m) | sigma_v at the centre (MPa) | crown: (3 K0 - 1) sigma_v (MPa) | sidewalls: (3 - K0) sigma_v (MPa) | sidewall / UCS |",
+             "|---|---|---|---|---|---|---|"]
+    for r in s.drop_duplicates(["seed", "overburden_m"]).sort_values(["overburden_m", "seed"]).itertuples():
+        sv = 2600.0 * 9.81 * (r.overburden_m + 10.0)
+        lines.append(f"| {r.seed} | {r.K0_mid_depth:.3f} | {r.overburden_m:g} | {sv / 1e6:.2f} | "
+                     f"{(3 * r.K0_mid_depth - 1) * sv / 1e6:+.2f} | {(3 - r.K0_mid_depth) * sv / 1e6:.2f} | "
+                     f"{(3 - r.K0_mid_depth) * sv / ucs:.0f} |")
+    return "\n".join(lines) + (f"\n\nThe rock's UCS is {ucs / 1e6:.3f} MPa and its tensile strength "
+                               f"{tensile / 1e6:.3f} MPa (results/calibration/materials.csv); "
+                               "negative: tension. K0 is measured at mid-depth.")
+
+
 def ablation() -> str:
     """Each PIM correction alone off: its largest measured effect either way
     (results/interface/ablation.csv; effect = error off - error on, measurable as the
@@ -324,6 +344,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
+          "tunnel_kirsch": tunnel_kirsch,
           "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
