@@ -125,8 +125,8 @@ def tunnel() -> str:
     """Every case (means over its seeds): the wall's convergence read over stretches of
     wall (wall.csv, tunnel.wall) and the particle values the runs measured (summary.csv)."""
     s = _summary_with_wall()
-    lines = ["| study | case | seeds | wall max (mm) | wall crown (mm) | wall sidewalls (mm) | largest particle (mm) | detached grains | max bolt force (kN, slab) | cracks | wall time (min) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| study | case | seeds | settled | wall max (mm) | wall crown (mm) | wall sidewalls (mm) | largest particle (mm) | detached grains | fallen (bond rule) | max bolt force (kN, slab) | cracks | cracked radius (m) | wall time (min) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     s["key"] = s.case.str.replace(r"_s\d+$", "", regex=True)
     # A study of which only the case it shares with every table has run is listed, not
     # tabled: its one row would repeat the basic case's.
@@ -136,11 +136,15 @@ def tunnel() -> str:
         def mm(col):
             v = sub[col].astype(float) * 1e3
             return f"{v.mean():.0f}" + (f" +- {v.std(ddof=1):.0f}" if len(v) > 1 else "")
-        lines.append(f"| {study} | {key} | {len(sub)} | {mm('max_wall_inward_m')} | "
+        settled = sum(_final_state(_case(c)) == "settled" for c in sub.case)
+        lines.append(f"| {study} | {key} | {len(sub)} | {settled} of {len(sub)} | "
+                     f"{mm('max_wall_inward_m')} | "
                      f"{mm('crown_wall_m')} | {mm('sidewall_wall_m')} | {mm('max_inward_m')} | "
                      f"{sub.detached.astype(float).mean():.0f} | "
+                     f"{sub.fallen_particles.astype(float).mean():.0f} | "
                      f"{sub.max_bolt_force_N.astype(float).mean() / 1e3:.0f} | "
                      f"{sub.cracks.astype(float).mean():.0f} | "
+                     f"{sub.cracked_radius_m.astype(float).mean():.0f} | "
                      f"{sub.wall_s.astype(float).mean() / 60:.1f} |")
     if waiting:
         lines.append(f"\nStudies with no case of their own run yet: {', '.join(waiting)}.")
