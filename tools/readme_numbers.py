@@ -166,7 +166,7 @@ def tunnel_key() -> str:
                      f"{r.max_bolt_force_N / 1e3:.0f} | {r.cracks:.0f} | {reached} | "
                      f"{r.steps:.0f} | {r.wall_s / 60:.1f} |")
     lines.append("\nnan: no wall particle is left in that 30 deg sector (all fell into the "
-                 "opening). Wall times were taken with 2-5 simulations sharing 2 cores.")
+                 "opening). Wall times: two cases at a time on the 2 cores (the test suite too, for 8 minutes of it).")
     return "\n".join(lines)
 
 
@@ -281,6 +281,26 @@ def tunnel_grounds() -> str:
     return "\n".join(lines)
 
 
+def tunnel_bolts() -> str:
+    """Every bolted case's bolts at the final state (cases/<case>.json): the largest
+    tension and compression along any bolt (N, the slab's 2D bolt), how many bolts carry
+    compression somewhere, the largest interface slip (m)."""
+    import numpy as np
+    lines = ["| case | final state | largest tension (MN) | largest compression (MN) | bolts with compression | largest slip (m) |",
+             "|---|---|---|---|---|---|"]
+    for path in sorted((REPO / "results/tunnel/cases").glob("bolts*.json")):
+        d = _case(path.stem)
+        if not d["bolts"]:
+            continue
+        tension = [np.asarray(b["tension_N"], float) for b in d["bolts"]]
+        slip = [np.abs(np.asarray(b["slip_m"], float)) for b in d["bolts"] if len(b["slip_m"])]
+        lines.append(f"| {d['name']} | {_final_state(d)} | {max(t.max() for t in tension) / 1e6:.2f} | "
+                     f"{min(t.min() for t in tension) / 1e6:.2f} | "
+                     f"{sum(t.min() < 0 for t in tension)} of {len(tension)} | "
+                     f"{max(x.max() for x in slip):.2f} |")
+    return "\n".join(lines)
+
+
 def tunnel_kirsch() -> str:
     """The elastic (Kirsch) tangential stress at the crown and the sidewalls of the
     unsupported opening for each seed's measured K0, at the tunnel centre's depth, against
@@ -348,7 +368,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
-          "tunnel_kirsch": tunnel_kirsch,
+          "tunnel_kirsch": tunnel_kirsch, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
