@@ -165,7 +165,9 @@ def tunnel_key() -> str:
                      f"{1e3 * r.sidewall_wall_m:.0f} | "
                      f"{r.max_bolt_force_N / 1e3:.0f} | {r.cracks:.0f} | {reached} | "
                      f"{r.steps:.0f} | {r.wall_s / 60:.1f} |")
-    lines.append("\nnan: no wall particle is left in that 30 deg sector (all fell into the "
+    lines.append("\nnan: every grain of that 30 deg sector counts as detached from the wall "
+                 "(wall.detached, a crown that caved in).")
+    lines.append("\nnan (old runs): no wall particle is left in that 30 deg sector (all fell into the "
                  "opening). Wall times: two cases at a time on the 2 cores (the test suite too, for 8 minutes of it).")
     return "\n".join(lines)
 
@@ -301,6 +303,37 @@ def tunnel_bolts() -> str:
     return "\n".join(lines)
 
 
+BASIC_BOLTS = {"n_bolts": 7, "length_m": 8.0, "mu": 0.83, "kn": 2e8, "ks": 9e7,
+               "lambda_install": 0.3, "bolt_mass_factor": 1.0}
+
+
+def tunnel_outcome() -> str:
+    """Unsupported against the basic bolt system (7 x 8 m, Table 2 interface, installed
+    at lambda 0.3, default time-step means) over every cover and seed run with the
+    settling criterion: ranges of the final state's wall readings."""
+    s = _summary_with_wall().drop_duplicates("case")
+    s = s[s.case.map(lambda c: "final_wall_speed_m_per_s" in
+                     _case(c)["stages"]["support_and_release"])]
+    basic = s[(s.support == "bolts") & (s.bolt_stiffness_cap == s.bolt_stiffness_cap.median())]
+    for k, v in BASIC_BOLTS.items():
+        basic = basic[basic[k].astype(float) == v]
+    groups = {"unsupported": s[s.support == "none"], "basic bolts (7 x 8 m)": basic}
+    lines = ["| support | cases (cover m, seed) | settled | wall max (m) | crown (m) | crown sectors with no wall | cracked radius (m) | perimeter particles cut loose (of 33) |",
+             "|---|---|---|---|---|---|---|---|"]
+    for label, g in groups.items():
+        crown = g.crown_wall_m.astype(float)
+        cases = ", ".join(f"{r.overburden_m:g}/{r.seed}" for r in
+                          g.sort_values(["overburden_m", "seed"]).itertuples())
+
+        def rng(v, f="{:.1f}"):
+            v = v.astype(float).dropna()
+            return (f.format(v.min()) + " - " + f.format(v.max())) if len(v) else "-"
+        lines.append(f"| {label} | {cases} | {int(g.final_settled.astype(bool).sum())} of {len(g)} | "
+                     f"{rng(g.max_wall_inward_m)} | {rng(crown)} | {int(crown.isna().sum())} | "
+                     f"{rng(g.cracked_radius_m, '{:.0f}')} | {rng(g.fallen_particles, '{:.0f}')} |")
+    return "\n".join(lines)
+
+
 def tunnel_kirsch() -> str:
     """The elastic (Kirsch) tangential stress at the crown and the sidewalls of the
     unsupported opening for each seed's measured K0, at the tunnel centre's depth, against
@@ -312,7 +345,9 @@ def tunnel_kirsch() -> str:
     lines = ["| seed | K0 | overburden (m) | sigma_v at the centre (MPa) | crown: (3 K0 - 1) sigma_v (MPa) | sidewalls: (3 - K0) sigma_v (MPa) | sidewall / UCS |",
              "|---|---|---|---|---|---|---|"]
     for r in s.drop_duplicates(["seed", "overburden_m"]).sort_values(["overburden_m", "seed"]).itertuples():
-        sv = 2600.0 * 9.81 * (r.overburden_m + 10.0)
+        p = _case(r.case)["parameters"]
+        depth = r.overburden_m + 0.5 * p["geometry"]["tunnel_diameter_m"]
+        sv = p["bulk_density_kg_m3"] * p["gravity_m_per_s2"] * depth
         lines.append(f"| {r.seed} | {r.K0_mid_depth:.3f} | {r.overburden_m:g} | {sv / 1e6:.2f} | "
                      f"{(3 * r.K0_mid_depth - 1) * sv / 1e6:+.2f} | {(3 - r.K0_mid_depth) * sv / 1e6:.2f} | "
                      f"{(3 - r.K0_mid_depth) * sv / ucs:.0f} |")
@@ -368,7 +403,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
-          "tunnel_kirsch": tunnel_kirsch, "tunnel_bolts": tunnel_bolts,
+          "tunnel_kirsch": tunnel_kirsch,
+          "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 

@@ -4,8 +4,8 @@ Method. Every stored case's perimeter (results/tunnel/perimeter.csv: the inward
 displacement of each perimeter particle against angle, fallen particles marked) is read by
 yade_scripts/tunnel/wall.py (``geometric_wall``): a particle standing out of its +-15 deg
 stretch of wall by more than half a mean diameter (a grain dropped into the opening) is
-detached, whatever its bonds (a crushed crown held by bolts is still the wall); the wall's convergence at an angle is the median of its stretch; the
-maximum, crown, sidewall and invert values follow. The particle values the run measured
+detached, whatever its bonds (a crushed crown held by bolts is still the wall); the
+wall's convergence at an angle is the median of its stretch; the maximum, crown, sidewall and invert values follow. The particle values the run measured
 (summary.csv: max_inward_m, crown_inward_m, sector means) are kept beside them: where the
 two differ, a detached grain decided the particle value.
 

@@ -2,6 +2,7 @@
 sector medians, so that a wall at rest reads zero whatever one grain does, and a wall
 creeping at a known rate reads that rate."""
 import math
+import re
 
 import numpy as np
 import pytest
@@ -49,5 +50,5 @@ def test_speed_needs_a_full_window():
                                                 ("window_s", -1.0, "s"),
                                                 ("max_unbalanced_ratio", 0.0, "(-)")])
 def test_bad_criterion_names_the_parameter(field, value, unit):
-    with pytest.raises(ValueError, match=field):
+    with pytest.raises(ValueError, match=rf"{field} must be > 0 {re.escape(unit)}"):
         SettlingCriterion(**{field: value})
