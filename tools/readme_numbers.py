@@ -92,6 +92,49 @@ def grc() -> str:
     return "\n".join(lines)
 
 
+GRC_LAMBDAS = (0.6, 0.8, 0.9, 1.0)
+"""Release stages at which each GRC case is set against the closed form."""
+
+
+def grc_seeds() -> str:
+    """Each GRC case (results/tunnel/cases/grc_*.json): its mean wall convergence over the
+    closed form's at the same support pressure, stage by stage; whether the last stage
+    settled (``tunnel.settling``); the cracked radius and the cracked fraction of rings 2, 4
+    and 6 (``measure.ring_profile``), read from the case files, with the revision that
+    made them."""
+    import json
+    sys.path.insert(0, str(REPO))
+    from yade_scripts.rock.materials import load_material
+    from yade_scripts.tunnel import closed_form
+    material = load_material("tunnel_rock")
+    rows = []
+    for path in (REPO / "results/tunnel/cases").glob("grc_*.json"):
+        d = json.loads(path.read_text())
+        p0 = d["parameters"]["hydrostatic_stress_Pa"]
+        ground = closed_form.from_material(material, p0,
+                                           0.5 * d["parameters"]["geometry"]["tunnel_diameter_m"])
+        ratios = {}
+        for pt in d["grc_points"]:
+            for lam in GRC_LAMBDAS:
+                if abs(pt["lambda"] - lam) < 1e-9:
+                    ratios[lam] = pt["mean_inward_m"] / ground.convergence_m(pt["support_pressure_Pa"])
+        rings = d["summary"].get("cracked_fraction_by_ring")
+        rows.append((d["parameters"]["geometry"]["overburden_m"], d["seed"], ratios,
+                     _final_state(d), d["summary"]["cracked_radius_m"],
+                     ground.plastic_radius_m(0.0), rings, str(d["git_revision"])[:7]))
+    head = " | ".join(f"DEM / closed form at lambda {lam:g}" for lam in GRC_LAMBDAS)
+    lines = [f"| overburden (m) | seed | {head} | last stage | cracked radius, DEM (m) | "
+             "plastic radius, closed form (m) | cracked fraction, rings 2 / 4 / 6 | revision |",
+             "|---" * (8 + len(GRC_LAMBDAS)) + "|"]
+    for ob, seed, ratios, final, cracked, plastic, rings, rev in sorted(rows, key=lambda r: r[:2]):
+        cells = " | ".join(f"{ratios[lam]:.2f}" if lam in ratios else "-" for lam in GRC_LAMBDAS)
+        ring_txt = (" / ".join(f"{rings[i]:.2f}" for i in (1, 3, 5)) if rings and len(rings) > 5
+                    else "not recorded")
+        lines.append(f"| {ob:g} | {seed} | {cells} | {final} | {cracked:.1f} | {plastic:.1f} | "
+                     f"{ring_txt} | {rev} |")
+    return "\n".join(lines)
+
+
 def _summary_with_wall():
     """summary.csv with the wall's convergence of each row (wall.csv) beside it (summary
     rows made since the wall reading carry it themselves)."""
@@ -403,7 +446,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
-          "tunnel_kirsch": tunnel_kirsch,
+          "tunnel_kirsch": tunnel_kirsch, "grc_seeds": grc_seeds,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
