@@ -135,6 +135,55 @@ def grc_seeds() -> str:
     return "\n".join(lines)
 
 
+LAB_TESTS = (("pullout", "pull-out"), ("shear", "direct shear"))
+
+
+def _lab_target(test: str) -> tuple:
+    """(peak kN, displacement at peak mm) of the lab test (data/paper/lab_targets.csv)."""
+    t = pd.read_csv(REPO / "data/paper/lab_targets.csv")
+    t = t[t.test == test].set_index("quantity")["value"]
+    return float(t["peak_load"]), float(t["displacement_at_peak"])
+
+
+def lab() -> str:
+    """The fitted base case of each lab test (results/<test>/summary.csv), its fitted values
+    beside Table 1 (results/lab/fitted_parameters.csv), its quasi-static checks, and the
+    revision each base run came from."""
+    import json
+    fitted = pd.read_csv(REPO / "results/lab/fitted_parameters.csv")
+    lines = ["| test | lab | fitted base case | fitted values (Table 1) | quasi-static checks | revision |",
+             "|---|---|---|---|---|---|"]
+    for test, label in LAB_TESTS:
+        s = pd.read_csv(REPO / f"results/{test}/summary.csv").set_index("case")
+        base = s.loc["base"]
+        peak, disp = _lab_target(test)
+        f = fitted[fitted.test == test]
+        values = ", ".join(f"{r.parameter} = {r.fitted:.3g} {r.unit} ({r.table1:.3g})"
+                           for r in f.itertuples())
+        q = pd.read_csv(REPO / f"results/{test}/quasi_static_checks.csv")
+        checks = ", ".join(f"{r.check.replace('base_', '').replace('_', ' ')} {_pct(r.rel_change)}"
+                           for r in q.itertuples())
+        rev = json.loads((REPO / f"results/{test}/runs/base.json").read_text())
+        rev = rev.get("provenance", rev).get("git_revision", "?")
+        lines.append(f"| {label}, {int(base.particles):,} particles | {peak:g} kN at {disp:g} mm | "
+                     f"{base.peak_kN:.1f} kN at {base.disp_at_peak_mm:.2f} mm, "
+                     f"{base.failure_mode} | {values} | {checks} | {str(rev)[:12]} |")
+    return "\n".join(lines)
+
+
+def lab_sensitivity() -> str:
+    """Each sensitivity run (results/<test>/sensitivity.csv) against its base case."""
+    lines = ["| test | parameter | value | peak (kN) | peak vs base | displacement at peak (mm) | failure |",
+             "|---|---|---|---|---|---|---|"]
+    for test, label in LAB_TESTS:
+        base = pd.read_csv(REPO / f"results/{test}/summary.csv").set_index("case").loc["base"]
+        for r in pd.read_csv(REPO / f"results/{test}/sensitivity.csv").itertuples():
+            lines.append(f"| {label} | {r.parameter} | {r.value:.4g} {r.unit} | {r.peak_kN:.1f} | "
+                         f"{_pct(r.peak_kN / base.peak_kN - 1)} | {r.disp_at_peak_mm:.2f} | "
+                         f"{r.failure_mode} |")
+    return "\n".join(lines)
+
+
 def _summary_with_wall():
     """summary.csv with the wall's convergence of each row (wall.csv) beside it (summary
     rows made since the wall reading carry it themselves)."""
@@ -447,6 +496,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
           "tunnel_kirsch": tunnel_kirsch, "grc_seeds": grc_seeds,
+          "lab": lab, "lab_sensitivity": lab_sensitivity,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
