@@ -18,6 +18,7 @@ Outputs
 
 Run: yade-double -n -j1 -x studies/lab/back_analysis.py [pullout] [shear]
 """
+import json
 import os
 import sys
 import time
@@ -47,10 +48,11 @@ def start_point(test: str):
     """The stored fit if there is one (a refit after a change of the scene or of the
     concrete then needs one run when the fit still holds), else the physics estimate
     (``lab_study.starting_values``); and which it is."""
-    try:
-        stored = lab_study.load_fitted(test)
-    except FileNotFoundError:
-        stored = {}
+    # Read directly, not by lab_study.load_fitted: the stored fit is only where the search
+    # starts (recorded as the parameter "start"), and it is this search's own output, so it
+    # must not be recorded as an input (every refit would make itself stale).
+    path = lab_study.fitted_path(test)
+    stored = json.loads(path.read_text())["fitted"] if path.exists() else {}
     if set(stored) == set(lab_study.FITTED_PARAMETERS[test]):
         return stored, str(lab_study.fitted_path(test).relative_to(REPO))
     return lab_study.starting_values(test), "lab_study.starting_values"

@@ -39,3 +39,20 @@ def test_a_refit_starts_from_the_stored_fit(tmp_path, monkeypatch):
     stored = {"interface_cohesion_Pa": 3.8e5, "interface_shear_stiffness_N_per_m3": 8.8e7}
     (tmp_path / "pullout.json").write_text(json.dumps({"fitted": stored}))
     assert back_analysis.start_point("pullout") == (stored, f"{tmp_path.name}/pullout.json")
+
+
+def test_the_stored_fit_is_not_an_input_of_its_refit(tmp_path, monkeypatch):
+    """A refit reads the stored fit and overwrites it: were it recorded as an input, every
+    refit (its runs and data/fitted/<test>.json itself) would read as stale."""
+    import json
+    from studies.lab import back_analysis
+    from yade_scripts.common import provenance
+    from yade_scripts.lab import cases as lab_study
+    fitted_dir = provenance.REPO / "data" / "fitted"
+    monkeypatch.setattr(provenance, "_inputs", {})
+    start, source = back_analysis.start_point("pullout")
+    assert source == "data/fitted/pullout.json"
+    assert start == json.loads((fitted_dir / "pullout.json").read_text())["fitted"]
+    assert "data/fitted/pullout.json" not in provenance.inputs()
+    lab_study.load_fitted("pullout")  # a lab study that reads it does record it
+    assert "data/fitted/pullout.json" in provenance.inputs()
