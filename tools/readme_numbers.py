@@ -135,6 +135,37 @@ def grc_seeds() -> str:
     return "\n".join(lines)
 
 
+def grc_brittle() -> str:
+    """Each GRC overburden's plastic radius by the two closed forms: perfectly plastic
+    (``tunnel.closed_form``) and brittle with no residual cohesion
+    (``tunnel.brittle_ground``, residual friction = peak friction), at the last release
+    stages, and the support the brittle ring needs to keep its plastic zone within the
+    domain's half width."""
+    import json
+    sys.path.insert(0, str(REPO))
+    from yade_scripts.rock.materials import load_material
+    from yade_scripts.tunnel import closed_form
+    from yade_scripts.tunnel.brittle_ground import BrittlePlasticGround
+    material = load_material("tunnel_rock")
+    seen = {}
+    for path in sorted((REPO / "results/tunnel/cases").glob("grc_*.json")):
+        d = json.loads(path.read_text())
+        geo = d["parameters"]["geometry"]
+        seen[geo["overburden_m"]] = (d["parameters"]["hydrostatic_stress_Pa"],
+                                     0.5 * geo["tunnel_diameter_m"], 0.5 * geo["domain_width_m"])
+    lines = ["| overburden (m) | p0 (MPa) | p_cr (MPa) | R_p perfectly plastic, no support (m) | "
+             "R_p brittle at lambda 0.8 / 0.9 / 1 (m) | support keeping the brittle R_p within "
+             "the domain's half width (% of p0) |", "|---|---|---|---|---|---|"]
+    for ob, (p0, radius, half_width) in sorted(seen.items()):
+        g = closed_form.from_material(material, p0, radius)
+        b = BrittlePlasticGround(g, 0.0, g.friction_angle_deg)
+        rp = " / ".join(f"{b.plastic_radius_m((1 - lam) * p0):.1f}" for lam in (0.8, 0.9, 1.0))
+        lines.append(f"| {ob:g} | {p0 / 1e6:.2f} | {g.critical_pressure_Pa / 1e6:.3f} | "
+                     f"{g.plastic_radius_m(0.0):.1f} | {rp} | "
+                     f"{100 * b.support_for_plastic_radius_Pa(half_width) / p0:.2f}% |")
+    return "\n".join(lines)
+
+
 LAB_TESTS = (("pullout", "pull-out"), ("shear", "direct shear"))
 
 
@@ -495,7 +526,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
-          "tunnel_kirsch": tunnel_kirsch, "grc_seeds": grc_seeds,
+          "tunnel_kirsch": tunnel_kirsch, "grc_seeds": grc_seeds, "grc_brittle": grc_brittle,
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
