@@ -169,25 +169,20 @@ def grc_brittle() -> str:
 LAB_TESTS = (("pullout", "pull-out"), ("shear", "direct shear"))
 
 
-def _lab_target(test: str) -> tuple:
-    """(peak kN, displacement at peak mm) of the lab test (data/paper/lab_targets.csv)."""
-    t = pd.read_csv(REPO / "data/paper/lab_targets.csv")
-    t = t[t.test == test].set_index("quantity")["value"]
-    return float(t["peak_load"]), float(t["displacement_at_peak"])
-
-
 def lab() -> str:
     """The fitted base case of each lab test (results/<test>/summary.csv), its fitted values
     beside Table 1 (results/lab/fitted_parameters.csv), its quasi-static checks, and the
     revision each base run came from."""
     import json
+    sys.path.insert(0, str(REPO))
+    from yade_scripts.lab.cases import lab_targets
     fitted = pd.read_csv(REPO / "results/lab/fitted_parameters.csv")
     lines = ["| test | lab | fitted base case | fitted values (Table 1) | quasi-static checks | revision |",
              "|---|---|---|---|---|---|"]
     for test, label in LAB_TESTS:
         s = pd.read_csv(REPO / f"results/{test}/summary.csv").set_index("case")
         base = s.loc["base"]
-        peak, disp = _lab_target(test)
+        peak, disp = lab_targets(test)
         f = fitted[fitted.test == test]
         values = ", ".join(f"{r.parameter} = {r.fitted:.3g} {r.unit} ({r.table1:.3g})"
                            for r in f.itertuples())

@@ -21,6 +21,7 @@ residual zone, which this module does not assume).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -43,16 +44,20 @@ class BrittlePlasticGround:
                              f"{self.residual_friction_angle_deg}")
 
     @property
+    def residual(self) -> MohrCoulombGround:
+        """The residual strength as a ground of its own: its k and sigma_cm are k_r and
+        sigma_cr."""
+        return dataclasses.replace(self.peak, cohesion_Pa=self.residual_cohesion_Pa,
+                                   friction_angle_deg=self.residual_friction_angle_deg)
+
+    @property
     def k_residual(self) -> float:
-        s = math.sin(math.radians(self.residual_friction_angle_deg))
-        return (1.0 + s) / (1.0 - s)
+        return self.residual.k
 
     @property
     def _shift_Pa(self) -> float:
         """s = sigma_cr / (k_r - 1) (Pa)."""
-        phi = math.radians(self.residual_friction_angle_deg)
-        sigma_cr = 2.0 * self.residual_cohesion_Pa * math.cos(phi) / (1.0 - math.sin(phi))
-        return sigma_cr / (self.k_residual - 1.0)
+        return self.residual.sigma_cm_Pa / (self.k_residual - 1.0)
 
     def plastic_radius_m(self, p_i_Pa: float) -> float:
         """Radius of the plastic zone at support pressure p_i (m): R when elastic, inf when
