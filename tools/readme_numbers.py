@@ -517,6 +517,59 @@ def seed_spread() -> str:
     return "\n".join(lines)
 
 
+def _range(values, fmt="{:.3f}") -> str:
+    """'x' for one value, 'lo-hi' for several (over the seeds of a row)."""
+    lo, hi = float(min(values)), float(max(values))
+    return fmt.format(lo) if math.isclose(lo, hi, rel_tol=0, abs_tol=5e-4) else \
+        f"{fmt.format(lo)}-{fmt.format(hi)}"
+
+
+def shear_lag() -> str:
+    """Progressive slip against the grouted-bolt closed form (results/interface/
+    shear_lag.csv): each set of corrections and size, the range over its seeds."""
+    t = pd.read_csv(REPO / "results/interface/shear_lag.csv")
+    cols = ("head_stiffness_over_analytic", "peak_over_analytic",
+            "axial_force_rms_error_over_peak")
+    lines = ["| corrections | mean diameter (m) | seeds | head stiffness / closed form | "
+             "peak / closed form | axial force RMS error / peak | all within 5% |",
+             "|---|---|---|---|---|---|---|"]
+    for (corr, d), g in t.groupby(["corrections", "mean_diameter_m"], sort=False):
+        ok = ((g[cols[0]] - 1).abs().max() <= 0.05 and (g[cols[1]] - 1).abs().max() <= 0.05
+              and g[cols[2]].max() <= 0.05)
+        lines.append(f"| {corr} | {d:g} | {len(g)} | {_range(g[cols[0]])} | "
+                     f"{_range(g[cols[1]])} | {_range(g[cols[2]])} | {'yes' if ok else 'no'} |")
+    return "\n".join(lines)
+
+
+def interface_boundary() -> str:
+    """The interface direct shear read from the boundary (results/interface/boundary.csv):
+    each set of corrections and size at 0 deg, the range over its seeds; then the largest
+    change over the bolt directions of one packing (boundary_angles.csv)."""
+    t = pd.read_csv(REPO / "results/interface/boundary.csv")
+    cols = ("peak_over_expected", "after_2d_over_expected", "ks_over_input")
+    lines = ["| corrections | mean diameter (m) | particles | seeds | peak / (mu sigma_n + c) | "
+             "after 2 d / (mu sigma_n + c) | k_s / input | all within 3% |",
+             "|---|---|---|---|---|---|---|---|"]
+    first = t[t.angle_deg == t.angle_deg.min()]
+    for (corr, d), g in first.groupby(["corrections", "mean_diameter_m"], sort=False):
+        ok = all((g[c] - 1).abs().max() <= 0.03 for c in cols)
+        lines.append(f"| {corr} | {d:g} | {int(g.particles.mean())} | {len(g)} | "
+                     f"{_range(g[cols[0]])} | {_range(g[cols[1]])} | {_range(g[cols[2]])} | "
+                     f"{'yes' if ok else 'no'} |")
+    path = REPO / "results/interface/boundary_angles.csv"
+    a = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
+    if len(a):
+        lines += ["", "| corrections | mean diameter (m) | angles (deg) | largest change of "
+                  "peak | of after 2 d | of k_s (relative to the first angle) |",
+                  "|---|---|---|---|---|---|"]
+        for x in a.itertuples():
+            lines.append(f"| {x.corrections} | {x.mean_diameter_m:g} | {x.angles_deg} | "
+                         f"{100 * x.peak_over_expected_max_rel_to_first_angle:.2f}% | "
+                         f"{100 * x.after_2d_over_expected_max_rel_to_first_angle:.2f}% | "
+                         f"{100 * x.ks_over_input_max_rel_to_first_angle:.2f}% |")
+    return "\n".join(lines)
+
+
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
@@ -524,7 +577,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_kirsch": tunnel_kirsch, "grc_seeds": grc_seeds, "grc_brittle": grc_brittle,
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
-          "ablation": ablation, "rate_checks": rate_checks, "seed_spread": seed_spread}
+          "ablation": ablation, "shear_lag": shear_lag,
+          "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 
