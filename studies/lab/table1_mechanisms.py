@@ -12,10 +12,12 @@ A scan of psi (the one value Table 1 leaves free) at no lateral stress, then lat
 stress at one psi. Read from the boundary: the head load per metre of thickness
 (the same measure as the lab targets, 138 kN at 4 mm), the cracks in the concrete.
 
-Outputs (results/pullout/table1_mechanisms/): <case>.json, <case>.csv per run (summary,
-provenance, curve) and summary.csv (every run found there).
+Outputs (results/pullout/table1_mechanisms/): <case>.json, <case>.csv, <case>_cracks.csv
+per run (summary, provenance, curve, the cracked bonds at the end), summary.csv (every run
+found there), curves.png (every run against the lab target) and cracks.png (the crack map
+of the run with the most cracks).
 
-Run: yade-double -n -j1 -x studies/lab/table1_mechanisms.py [--psi 0,5,10,20]
+Run: yade-double -n -j1 -x studies/lab/table1_mechanisms.py [--psi 0,1,10]
      [--included 1] [--confining-MPa 0] [--collect]
 A run already stored is not repeated.
 """
@@ -26,7 +28,10 @@ import sys
 
 sys.path.insert(0, os.getcwd())  # yade -x: the package is found from the repository root
 
-from yade_scripts.common.atomic_write import write_csv  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from yade_scripts.analysis.cracks import plot_crack_map  # noqa: E402
+from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E402
 from yade_scripts.common.provenance import REPO  # noqa: E402
 from yade_scripts.lab import cases  # noqa: E402
 
@@ -49,7 +54,7 @@ def table1_case(psi_deg: float, included: bool, confining_MPa: float):
 
 def collect():
     rows = []
-    for path in sorted(OUT.glob("*.json")):
+    for path in sorted(OUT.glob("psi*.json")):
         d = json.loads(path.read_text())
         s, p = d["summary"], d["parameters"]
         rows.append({"case": d["name"], "dilation_angle_deg": p["interface"]["dilation_angle_deg"],
@@ -63,14 +68,50 @@ def collect():
         write_csv(OUT / "summary.csv", rows)
         for r in rows:
             print(r)
+        figures(rows)
     return rows
+
+
+def figures(rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for r in rows:
+        _, (disp, load) = cases.read_run(OUT, r["case"])
+        ax.plot(disp, load, label=r["case"])
+    peak, disp = cases.lab_targets("pullout")
+    ax.plot([disp], [peak], "k*", ms=12, label="lab (Collins et al. 1989)")
+    ax.set(xlabel="head displacement (mm)", ylabel="load (kN per m of thickness)",
+           title="pull-out, Table 1 interface (c = 0): inclusion, dilatancy psi")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, OUT / "curves.png")
+    plt.close(fig)
+    worst = max(rows, key=lambda r: r["cracks"])
+    path = OUT / f"{worst['case']}_cracks.csv"
+    if worst["cracks"] and path.exists():
+        case = cases.table1_case("pullout")
+        cr = pd.read_csv(path)
+        fig, ax = plt.subplots(figsize=(7, 4.6))
+        x = 0.5 * case.width_m
+        plot_crack_map(ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
+                            "kind": cr.kind.to_numpy(dtype=object)},
+                       bolts=[((x, case.height_m - case.embedment_m),
+                               (x, case.height_m + case.head_length_m))],
+                       title=f"{worst['case']}: {len(cr)} cracked bonds at the end")
+        ax.set(xlim=(0, case.width_m * 1e3),
+               ylim=(0, (case.height_m + case.head_length_m) * 1e3))
+        fig.tight_layout()
+        save_figure(fig, OUT / "cracks.png")
+        plt.close(fig)
 
 
 def main(argv):
     def arg(name, default):
         return argv[argv.index(name) + 1] if name in argv else default
     if "--collect" not in argv:
-        psis = [float(v) for v in arg("--psi", "0,5,10,20").split(",")]
+        psis = [float(v) for v in arg("--psi", "0,1,10").split(",")]
         included = bool(int(arg("--included", "1")))
         confining = [float(v) for v in arg("--confining-MPa", "0").split(",")]
         for conf in confining:
@@ -81,6 +122,10 @@ def main(argv):
                 case = table1_case(psi, included, conf)
                 result = cases.run(case)
                 cases.save_run(OUT, name, case, result)
+                cr = result.cracks
+                write_csv(OUT / f"{name}_cracks.csv",
+                          pd.DataFrame({"x_mm": cr["x_m"] * 1e3, "y_mm": cr["y_m"] * 1e3,
+                                        "kind": cr["kind"]}))
                 print(name, cases.measured(result), result.failure_mode, flush=True)
     collect()
 
