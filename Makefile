@@ -42,6 +42,7 @@ help:
 	@echo "make pullout      pull-out test (results/pullout/)"
 	@echo "make shear        direct shear test (results/shear/)"
 	@echo "make lab-sensitivity  lab tests' parameter sensitivity (yade-batch tables)"
+	@echo "make table1-mechanisms  pull-out with Table 1's interface, inclusion and dilatancy (issue 13)"
 	@echo "make clean        remove the build"
 	@echo "FORCE=1 reruns a result even when it is up to date; see README for run times."
 

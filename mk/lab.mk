@@ -35,3 +35,13 @@ results/pullout/sensitivity.csv: studies/lab/lab_sensitivity.py studies/lab/pull
 	$(YADE) -n -j1 -x studies/lab/lab_sensitivity.py collect
 
 lab: pullout shear lab-sensitivity
+
+# Pull-out with Table 1's interface and the normal-stress mechanisms (issue 13 item 2): a
+# psi scan, then lateral stress. A stored run is kept unless tools/stale.py calls it stale.
+T1_DIR := results/pullout/table1_mechanisms
+.PHONY: table1-mechanisms
+table1-mechanisms: $(T1_DIR)/summary.csv
+$(T1_DIR)/summary.csv: studies/lab/table1_mechanisms.py $(LAB_DATA) $(PKG_SOURCES) | engines
+	@for f in $(wildcard $(T1_DIR)/psi*.json); do $(PY) tools/stale.py $$f || rm -f $$f; done
+	$(YADE) -n -j1 -x studies/lab/table1_mechanisms.py --psi 0,10,1
+	$(YADE) -n -j1 -x studies/lab/table1_mechanisms.py --psi 0 --confining-MPa 1,2,4
