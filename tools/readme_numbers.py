@@ -15,6 +15,7 @@ import re
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 REPO = Path(__file__).resolve().parents[1]
@@ -570,12 +571,39 @@ def interface_boundary() -> str:
     return "\n".join(lines)
 
 
+def table1_mechanisms() -> str:
+    """Pull-out with Table 1's interface (c = 0) and the normal-stress mechanisms
+    (results/pullout/table1_mechanisms/summary.csv): each run's peak, its displacement and
+    the load at the lab's displacement (from the run's curve)."""
+    d = REPO / "results/pullout/table1_mechanisms"
+    t = pd.read_csv(d / "summary.csv")
+    peak_lab, disp_lab = _lab_target_pullout()
+    lines = [f"| psi (deg) | bolt | lateral stress (MPa) | peak (kN/m) | at (mm) | load at "
+             f"{disp_lab:g} mm (kN/m) | failure | cracks (off the interface) | revision |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for x in t.sort_values(["confining_stress_Pa", "dilation_angle_deg"]).itertuples():
+        curve = pd.read_csv(d / f"{x.case}.csv")
+        at_lab = float(np.interp(disp_lab, curve.displacement_mm, curve.load_kN_per_m))
+        lines.append(f"| {x.dilation_angle_deg:g} | {'included' if x.included else 'laid over'} | "
+                     f"{x.confining_stress_Pa / 1e6:g} | {x.peak_kN_per_m:.1f} | "
+                     f"{x.disp_at_peak_mm:.2f} | {at_lab:.1f} | {x.failure_mode} | "
+                     f"{x.cracks} ({x.off_interface_cracks}) | {x.revision} |")
+    return "\n".join(lines) + f"\n\nLab: {peak_lab:g} kN/m at {disp_lab:g} mm."
+
+
+def _lab_target_pullout() -> tuple:
+    sys.path.insert(0, str(REPO))
+    from yade_scripts.lab.cases import lab_targets
+    return lab_targets("pullout")
+
+
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
           "tunnel_kirsch": tunnel_kirsch, "grc_seeds": grc_seeds, "grc_brittle": grc_brittle,
           "lab": lab, "lab_sensitivity": lab_sensitivity,
+          "table1_mechanisms": table1_mechanisms,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread}
