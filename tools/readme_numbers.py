@@ -520,9 +520,8 @@ def seed_spread() -> str:
 
 def _range(values, fmt="{:.3f}") -> str:
     """'x' for one value, 'lo-hi' for several (over the seeds of a row)."""
-    lo, hi = float(min(values)), float(max(values))
-    return fmt.format(lo) if math.isclose(lo, hi, rel_tol=0, abs_tol=5e-4) else \
-        f"{fmt.format(lo)}-{fmt.format(hi)}"
+    lo, hi = fmt.format(float(min(values))), fmt.format(float(max(values)))
+    return lo if lo == hi else f"{lo}-{hi}"
 
 
 def shear_lag() -> str:
