@@ -175,15 +175,13 @@ def lab() -> str:
     beside Table 1 (results/lab/fitted_parameters.csv), its quasi-static checks, and the
     revision each base run came from."""
     import json
-    sys.path.insert(0, str(REPO))
-    from yade_scripts.lab.cases import lab_targets
     fitted = pd.read_csv(REPO / "results/lab/fitted_parameters.csv")
     lines = ["| test | lab | fitted base case | fitted values (Table 1) | quasi-static checks | revision |",
              "|---|---|---|---|---|---|"]
     for test, label in LAB_TESTS:
         s = pd.read_csv(REPO / f"results/{test}/summary.csv").set_index("case")
         base = s.loc["base"]
-        peak, disp = lab_targets(test)
+        peak, disp = _lab_targets(test)
         f = fitted[fitted.test == test]
         values = ", ".join(f"{r.parameter} = {r.fitted:.3g} {r.unit} ({r.table1:.3g})"
                            for r in f.itertuples())
@@ -576,7 +574,7 @@ def table1_mechanisms() -> str:
     the load at the lab's displacement (from the run's curve)."""
     d = REPO / "results/pullout/table1_mechanisms"
     t = pd.read_csv(d / "summary.csv")
-    peak_lab, disp_lab = _lab_target_pullout()
+    peak_lab, disp_lab = _lab_targets("pullout")
     lines = [f"| psi (deg) | bolt | lateral stress (MPa) | peak (kN/m) | at (mm) | load at "
              f"{disp_lab:g} mm (kN/m) | failure | cracks (off the interface) | revision |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -590,10 +588,11 @@ def table1_mechanisms() -> str:
     return "\n".join(lines) + f"\n\nLab: {peak_lab:g} kN/m at {disp_lab:g} mm."
 
 
-def _lab_target_pullout() -> tuple:
+def _lab_targets(test: str) -> tuple:
+    """(peak kN/m, displacement mm) of a lab test, by the package's own reader."""
     sys.path.insert(0, str(REPO))
     from yade_scripts.lab.cases import lab_targets
-    return lab_targets("pullout")
+    return lab_targets(test)
 
 
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
