@@ -1,24 +1,41 @@
-"""Benchmark: what the PIM coupling costs per time step on a tunnel-sized 2D slab.
+"""Benchmark: what the PIM coupling costs per time step on a tunnel-sized 2D slab, measured
+fairly (issue 12 item 5).
 
 Scene: about 11,000 bonded particles (mean diameter 1.94 m, i.e. mean radius ~1 m: see
 the brief's note on the paper's sizes) filling 200 m x 192 m, a 20 m tunnel excavated at
 86 m overburden (particles inside erased before bonding), generic bonded rock.
 The slab settles under gravity (bottom row held, sides on rollers), so every contact law,
-the interface's included, works on real loads; every variant runs with the same time step
-(the bolted scene's stable one), timed over the same number of steps after a warm-up, on
-one thread:
+the interface's included, works on real loads. Variants:
   no_bolts       the rock alone;
-  pim            13 radial bolts, 8 m, balls of 0.3 m, crown and sidewalls, coupled by
-                 the PIM engine (python_share: share of the step spent in the engine's
-                 Python gathering, scattering and candidate search; law_share: in the C++
-                 law call);
-  jcfpm_smooth   the same bolts as YADE interactions: every material JCFpm, bolt-rock
+  pim            radial bolts of 8 m, balls of 0.3 m, over the crown and sidewalls (13), or
+                 N bolts on a regular grid of horizontal bolts over the rock away from the
+                 tunnel (layout "grid": 13, 52, 208), coupled by the PIM engine
+                 (python_share: share of the step in the engine's Python gathering,
+                 scattering and candidate search; law_share: in the C++ law call);
+  jcfpm_smooth   the 13 radial bolts as YADE interactions: every material JCFpm, bolt-rock
                  pairs on-joint with smoothJoint=True (the built-in smooth joint).
-Writes results/bench/coupling.csv.
+Fairness. Each measurement is its own YADE process (one thread), so no variant inherits
+another's memory or caches; the variants are alternated (forward, then reversed order)
+over REPEATS repetitions and the median, minimum and maximum reported. Every variant of
+one particle size runs the same collider settings: sweep distance (verletDist) fixed at
+half the smallest *rock* radius (YADE's default, -0.5, would follow the bolt balls'
+smaller radius and change the rock's detection, the unfairness the issue found), and
+the same time step (the 13-bolt PIM scene's stable one, measured first). Real and total
+interactions are reported per variant. Timed over STEPS steps after WARMUP.
+Outputs (results/bench/): coupling.csv (the 13-bolt comparison at 11,000 particles),
+scaling.csv and scaling.png (seconds per step against bolts, 0-208, and particles,
+11,000 and 44,000, with 13 bolts), coupling_runs.csv (every measurement),
+coupling_provenance.json. Nothing else may run on the machine meanwhile.
+
+Run: yade-double -n -j1 -x studies/bolts/bench_coupling.py [--repeats=N] [--quick]
+  (the driver; it starts one process per measurement: ... bench_coupling.py one ...)
 """
+import json
 import math
 import os
+import subprocess
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.getcwd())  # yade -x: the package is found from the repository root
@@ -33,36 +50,63 @@ from yade_scripts.common.conventions import PLANAR_BLOCKED_DOFS, slab_thickness_
 from yade_scripts.common.guards import stable_timestep_s  # noqa: E402
 from yade_scripts.bolts.interface import InterfaceParameters  # noqa: E402
 from yade_scripts.bolts.pim_engine import PimInterface, install_bolt  # noqa: E402
-from yade_scripts.common.atomic_write import write_json, write_text  # noqa: E402
+from yade_scripts.common.atomic_write import save_figure, write_json, write_text  # noqa: E402
 from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
 from yade_scripts.rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor  # noqa: E402,E501
 from yade_scripts.rock.specimen import SpecimenSpec, generate_packing  # noqa: E402
 
 WIDTH, DEPTH, MEAN_D = 200.0, 192.0, 1.94
+FINE_MEAN_D = 0.97  # the 44,000-particle slab
 TUNNEL_RADIUS, OVERBURDEN = 10.0, 86.0
 CENTRE = (WIDTH / 2, DEPTH - OVERBURDEN - TUNNEL_RADIUS)
-BOLTS, BOLT_LENGTH, BOLT_D = 13, 8.0, 0.3
-WARMUP, STEPS = 200, 1000
+RADIAL_BOLTS, BOLT_LENGTH, BOLT_D = 13, 8.0, 0.3
+WARMUP, STEPS, REPEATS = 200, 1000, 5
+GRAVITY = (0.0, -9.81, 0.0)
 OUT = REPO / "results" / "bench"
 
 
-def packing():
-    return generate_packing(SpecimenSpec(width_m=WIDTH, height_m=DEPTH, mean_diameter_m=MEAN_D,
+def packing(mean_d):
+    return generate_packing(SpecimenSpec(width_m=WIDTH, height_m=DEPTH, mean_diameter_m=mean_d,
                                          size_ratio=1.5, seed=1))
 
 
 def outside_tunnel(pk):
-    keep = np.hypot(*(pk.centres_m - np.array(CENTRE)).T) > TUNNEL_RADIUS + pk.radii_m
-    return keep
+    return np.hypot(*(pk.centres_m - np.array(CENTRE)).T) > TUNNEL_RADIUS + pk.radii_m
 
 
-def bolt_axes():
-    """13 radial bolts from the wall, over the crown and the sidewalls (not the invert)."""
-    angles = np.radians(np.linspace(-10.0, 190.0, BOLTS))
-    for a in angles:
+def radial_axes(n=RADIAL_BOLTS):
+    """n radial bolts from the wall, over the crown and the sidewalls (not the invert)."""
+    for a in np.radians(np.linspace(-10.0, 190.0, n)):
         u = np.array([math.cos(a), math.sin(a)])
         start = np.array(CENTRE) + (TUNNEL_RADIUS + 0.05) * u
         yield tuple(start), tuple(start + BOLT_LENGTH * u)
+
+
+def grid_axes(n):
+    """n horizontal bolts on a regular grid over the rock, 10 m from the boundaries and
+    clear of the tunnel and its 2 m surroundings: n evenly spaced of a 16 x 26 lattice."""
+    xs = np.linspace(10.0, WIDTH - 10.0 - BOLT_LENGTH, 16)
+    ys = np.linspace(10.0, DEPTH - 10.0, 26)
+    cells = []
+    for y in ys:
+        for x in xs:
+            # clear of the tunnel: the bolt's nearest point to the centre
+            px = min(max(CENTRE[0], x), x + BOLT_LENGTH)
+            if math.hypot(px - CENTRE[0], y - CENTRE[1]) > TUNNEL_RADIUS + 2.0:
+                cells.append(((x, y), (x + BOLT_LENGTH, y)))
+    if n > len(cells):
+        raise ValueError(f"bolts: at most {len(cells)} on the grid, got {n}")
+    return [cells[k] for k in np.linspace(0, len(cells) - 1, n).round().astype(int)]
+
+
+def bolt_axes(layout, n):
+    if n == 0:
+        return []
+    if layout == "radial":
+        return list(radial_axes(n))
+    if layout == "grid":
+        return grid_axes(n)
+    raise ValueError(f"layout must be radial or grid, got {layout!r}")
 
 
 class Subset:
@@ -71,47 +115,54 @@ class Subset:
         self.centres_m, self.radii_m, self.spec = pk.centres_m[keep], pk.radii_m[keep], pk.spec
 
 
-def hold_boundaries(rock_ids):
+def hold_boundaries(rock_ids, mean_d):
     """Bottom row fixed, lateral sides on rollers; gravity does the rest."""
     from yade import O
     for i in rock_ids:
         st = O.bodies[i].state
         x, y = st.pos[0], st.pos[1]
-        if y < MEAN_D:
+        if y < mean_d:
             st.blockedDOFs = "xyzXYZ"
-        elif x < MEAN_D or x > WIDTH - MEAN_D:
+        elif x < mean_d or x > WIDTH - mean_d:
             st.blockedDOFs = "x" + PLANAR_BLOCKED_DOFS
 
 
-GRAVITY = (0.0, -9.81, 0.0)
+def fix_collider(sub):
+    """The same sweep distance for every variant: half the smallest rock radius."""
+    from yade import O, wrapper as w
+    verlet = 0.5 * float(np.min(sub.radii_m))
+    for e in O.engines:
+        if isinstance(e, w.InsertionSortCollider):
+            e.verletDist = verlet
+    return verlet
 
 
-def build_cpm(with_bolts: bool):
+def build_cpm(axes, mean_d):
     from yade import O
     O.reset()
-    pk = packing()
+    pk = packing(mean_d)
     sub = Subset(pk, outside_tunnel(pk))
-    hold_boundaries(add_bonded_rock(sub, GENERIC_ROCK))
-    t = slab_thickness_m(MEAN_D)
-    pim = PimInterface(InterfaceParameters.paper_tunnel(), t) if with_bolts else None
+    hold_boundaries(add_bonded_rock(sub, GENERIC_ROCK), mean_d)
+    t = slab_thickness_m(mean_d)
+    pim = PimInterface(InterfaceParameters.paper_tunnel(), t) if axes else None
     O.engines = scene.planar_engines(interaction_radius_factor=bonding_radius_factor(pk),
                                      after_interactions=[pim.engine()] if pim else [],
                                      gravity=GRAVITY)
-    if pim:
-        for start, end in bolt_axes():
-            install_bolt(pim, start, end, BOLT_D, BoltBodyParameters.paper_tunnel())
+    verlet = fix_collider(sub)
+    for start, end in axes:
+        install_bolt(pim, start, end, BOLT_D, BoltBodyParameters.paper_tunnel())
     bond_and_set_timestep(pim)
-    return pim, len(sub.radii_m)
+    return pim, len(sub.radii_m), verlet
 
 
-def build_jcfpm():
+def build_jcfpm(axes, mean_d):
     """All-JCFpm peer: bonded rock, bonded bolt balls, bolt-rock pairs on-joint."""
     from yade import O, utils
     from yade import wrapper as w
     O.reset()
-    pk = packing()
+    pk = packing(mean_d)
     sub = Subset(pk, outside_tunnel(pk))
-    t = slab_thickness_m(MEAN_D)
+    t = slab_thickness_m(mean_d)
     itf = InterfaceParameters.paper_tunnel()
     rock = O.materials.append(w.JCFpmMat(
         young=GENERIC_ROCK.young_Pa, poisson=GENERIC_ROCK.ks_over_kn, density=2600.0,
@@ -136,9 +187,9 @@ def build_jcfpm():
         b = utils.sphere((float(x), float(y), 0.0), float(rr), material=rock)
         b.state.blockedDOFs = PLANAR_BLOCKED_DOFS
         rock_ids.append(O.bodies.append(b))
-    hold_boundaries(rock_ids)
+    hold_boundaries(rock_ids, mean_d)
     centres = sub.centres_m
-    for start, end in bolt_axes():
+    for start, end in axes:
         a, e = np.array(start), np.array(end)
         length = np.linalg.norm(e - a)
         u = (e - a) / length
@@ -168,58 +219,156 @@ def build_jcfpm():
                           [w.Ip2_JCFpmMat_JCFpmMat_JCFpmPhys(cohesiveTresholdIteration=1)],
                           [w.Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM(smoothJoint=True)]),
         w.NewtonIntegrator(damping=0.2, gravity=GRAVITY)]
+    verlet = fix_collider(sub)
     O.dt = 1e-12
     O.step()
     scene.reset_detection_radius()
-    return None, len(rock_ids)
+    return None, len(rock_ids), verlet
 
 
-def time_steps(pim, dt):
-    from yade import O
-    O.dt = dt
+def measure(variant, layout, bolts, mean_d, dt):
+    """One measurement in this process: build, warm up, time STEPS steps (dt None: the
+    scene's own stable step, which is returned as dt_s)."""
+    from yade import O, utils
+    axes = bolt_axes(layout, bolts)
+    build_started = time.perf_counter()
+    pim, particles, verlet = (build_jcfpm(axes, mean_d) if variant == "jcfpm_smooth"
+                              else build_cpm(axes, mean_d))
+    build_s = time.perf_counter() - build_started
+    O.dt = stable_timestep_s(pim, 0.5) if dt is None else dt
     O.run(WARMUP, True)
     if pim:
         pim.seconds_in_engine, pim.seconds_in_law, pim.steps = 0.0, 0.0, 0
     started = time.perf_counter()
     O.run(STEPS, True)
     elapsed = time.perf_counter() - started
-    if not pim:
-        return elapsed / STEPS, float("nan"), float("nan")
-    return (elapsed / STEPS, (pim.seconds_in_engine - pim.seconds_in_law) / elapsed,
-            pim.seconds_in_law / elapsed)
+    real = sum(1 for i in O.interactions if i.isReal)
+    return {"variant": variant, "layout": layout if bolts else "", "bolts": bolts,
+            "mean_diameter_m": mean_d, "particles": particles, "dt_s": O.dt,
+            "verlet_dist_m": verlet, "threads": O.numThreads, "build_s": build_s,
+            "seconds_per_step": elapsed / STEPS,
+            "python_share": (pim.seconds_in_engine - pim.seconds_in_law) / elapsed
+            if pim else float("nan"),
+            "law_share": pim.seconds_in_law / elapsed if pim else float("nan"),
+            "real_interactions": real, "total_interactions": len(O.interactions),
+            "interface_contacts": len(pim.contacts()["rock_id"]) if pim else 0,
+            "kinetic_energy_J": float(utils.kineticEnergy())}
 
 
-def main():
-    from yade import O, utils
-    started = time.time()
+def in_own_process(variant, layout, bolts, mean_d, dt):
+    """measure() in a fresh YADE process (one thread); its row."""
+    with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
+        out = f.name
+    args = ["yade-double", "-n", "-j1", "-x", str(REPO / "studies/bolts/bench_coupling.py"),
+            "one", variant, layout, str(bolts), repr(mean_d), repr(dt), out]
+    done = subprocess.run(args, cwd=REPO, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"benchmark process {args[5:]} failed ({done.returncode}):\n"
+                           + done.stdout[-2000:] + done.stderr[-2000:])
+    row = json.loads(open(out).read())
+    os.unlink(out)
+    return row
+
+
+# (variant, layout, bolts, mean diameter m): the fair comparison first, then the scaling.
+COMPARISON = [("no_bolts", "", 0, MEAN_D), ("pim", "radial", RADIAL_BOLTS, MEAN_D),
+              ("jcfpm_smooth", "radial", RADIAL_BOLTS, MEAN_D)]
+SCALING = [("pim", "grid", n, MEAN_D) for n in (13, 52, 208)] + [
+    ("no_bolts", "", 0, FINE_MEAN_D), ("pim", "radial", RADIAL_BOLTS, FINE_MEAN_D)]
+
+
+def summarise(runs, keys):
     rows = []
-    dt = None
-    for variant, build in (("pim", lambda: build_cpm(True)), ("no_bolts", lambda: build_cpm(False)),
-                           ("jcfpm_smooth", build_jcfpm)):
-        pim, particles = build()
-        if dt is None:  # the bolted scene's stable step, for every variant
-            dt = stable_timestep_s(pim, 0.5)
-        per_step, share, law_share = time_steps(pim, dt)
-        rows.append({"variant": variant, "particles": particles,
-                     "bolts": 0 if variant == "no_bolts" else BOLTS, "steps": STEPS,
-                     "seconds_per_step": per_step, "python_share": share,
-                     "law_share": law_share,
-                     "interactions": len(O.interactions),
-                     "interface_contacts": len(pim.contacts()["rock_id"]) if pim else 0,
-                     "kinetic_energy_J": float(utils.kineticEnergy())})
-        print(rows[-1], flush=True)
-    table = pd.DataFrame(rows).sort_values("variant", key=lambda v: v.map(
-        {"no_bolts": 0, "pim": 1, "jcfpm_smooth": 2}))
-    base = table.set_index("variant").seconds_per_step
-    table["over_no_bolts"] = table.seconds_per_step / base["no_bolts"]
-    table["over_jcfpm_smooth"] = table.seconds_per_step / base["jcfpm_smooth"]
-    write_text(OUT / "coupling.csv", table.to_csv(index=False, float_format="%.5g"))
+    for key, g in runs.groupby(keys, sort=False):
+        sps = g.seconds_per_step
+        rows.append({**dict(zip(keys, key)), "particles": int(g.particles.iloc[0]),
+                     "repeats": len(g), "median_seconds_per_step": sps.median(),
+                     "min_seconds_per_step": sps.min(), "max_seconds_per_step": sps.max(),
+                     "real_interactions": int(g.real_interactions.median()),
+                     "total_interactions": int(g.total_interactions.median()),
+                     "interface_contacts": int(g.interface_contacts.median()),
+                     "python_share": g.python_share.median(), "law_share": g.law_share.median(),
+                     "dt_s": g.dt_s.iloc[0], "verlet_dist_m": g.verlet_dist_m.iloc[0]})
+    return pd.DataFrame(rows)
+
+
+def scaling_figure(scaling):
+    import matplotlib.pyplot as plt
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    coarse = scaling[scaling.mean_diameter_m == MEAN_D].sort_values("bolts")
+    for layout, g in coarse.groupby("layout"):
+        a.errorbar(g.bolts, 1e3 * g.median_seconds_per_step,
+                   yerr=[1e3 * (g.median_seconds_per_step - g.min_seconds_per_step),
+                         1e3 * (g.max_seconds_per_step - g.median_seconds_per_step)],
+                   fmt="o-" if layout else "ks", capsize=3, label=layout or "no bolts")
+    a.set_xlabel("bolts"), a.set_ylabel("ms per step (median, min-max)")
+    a.set_title(f"{int(coarse.particles.iloc[0]):,} particles"), a.legend(), a.grid(alpha=0.3)
+    for v, g in scaling[scaling.layout != "grid"].groupby("variant"):
+        g = g.sort_values("particles")
+        b.plot(g.particles, 1e3 * g.median_seconds_per_step, "o-", label=v)
+    b.set_xlabel("particles"), b.set_ylabel("ms per step (median)")
+    b.set_title("13 radial bolts against none"), b.legend(), b.grid(alpha=0.3)
+    fig.tight_layout()
+    save_figure(fig, OUT / "scaling.png")
+
+
+def main(argv):
+    started = time.time()
+    repeats = next((int(a.split("=")[1]) for a in argv if a.startswith("--repeats=")), REPEATS)
+    if repeats < 1:
+        raise ValueError(f"--repeats (-) must be >= 1, got {repeats}")
+    cases = COMPARISON + ([] if "--quick" in argv else SCALING)
+    # The time step of every variant of a particle size: the 13-bolt PIM scene's.
+    dts = {d: in_own_process("pim", "radial", RADIAL_BOLTS, d, None)["dt_s"]
+           for d in sorted({c[3] for c in cases})}
+    rows = []
+    for rep in range(repeats):
+        order = cases if rep % 2 == 0 else cases[::-1]
+        for variant, layout, bolts, d in order:
+            row = {**in_own_process(variant, layout, bolts, d, dts[d]), "repeat": rep}
+            rows.append(row)
+            print(row, flush=True)
+    runs = pd.DataFrame(rows)
+    keys = ["variant", "layout", "bolts", "mean_diameter_m"]
+    table = summarise(runs, keys)
+    comparison = table[table.mean_diameter_m == MEAN_D].merge(
+        pd.DataFrame([dict(zip(keys, c)) for c in COMPARISON]), on=keys)
+    base = comparison.set_index("variant").median_seconds_per_step["no_bolts"]
+    comparison["over_no_bolts"] = comparison.median_seconds_per_step / base
+    columns = ["variant", "particles", "bolts", "repeats", "median_seconds_per_step",
+               "min_seconds_per_step", "max_seconds_per_step", "real_interactions",
+               "total_interactions", "over_no_bolts", "interface_contacts", "python_share",
+               "law_share", "dt_s", "verlet_dist_m"]
+    texts = {OUT / "coupling.csv": comparison[columns].to_csv(index=False, float_format="%.5g"),
+             OUT / "coupling_runs.csv": runs.to_csv(index=False, float_format="%.6g")}
+    if "--quick" not in argv:
+        no_bolts = table[table.variant == "no_bolts"].set_index("mean_diameter_m")
+        table["over_no_bolts"] = [r.median_seconds_per_step
+                                  / no_bolts.median_seconds_per_step.get(r.mean_diameter_m,
+                                                                         float("nan"))
+                                  for r in table.itertuples()]
+        texts[OUT / "scaling.csv"] = table.to_csv(index=False, float_format="%.5g")
+        scaling_figure(table)
+    for path, text in texts.items():
+        write_text(path, text)
     write_json(OUT / "coupling_provenance.json",
-                      provenance({"warmup": WARMUP, "steps": STEPS, "threads": O.numThreads,
-                                  "dt_s": dt, "gravity": GRAVITY},
-                                 seed=1, wall_time_s=time.time() - started))
-    print(table.to_string(index=False))
+               provenance({"warmup": WARMUP, "steps": STEPS, "repeats": repeats,
+                           "threads": 1, "dt_s": {str(k): v for k, v in dts.items()},
+                           "gravity": GRAVITY, "cases": cases},
+                          seed=1, wall_time_s=time.time() - started))
+    print(comparison[columns].to_string(index=False))
+
+
+def one(argv):
+    variant, layout, bolts, mean_d, dt, out = argv
+    row = measure(variant, layout, int(bolts), float(mean_d),
+                  None if dt == "None" else float(dt))
+    with open(out, "w") as f:
+        json.dump(row, f)
 
 
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:2] == ["one"]:
+        one(sys.argv[2:])
+    else:
+        main(sys.argv[1:])
