@@ -6,7 +6,7 @@ results/interface/invariance_provenance.json: studies/bolts/interface_invariance
         studies/bolts/interface_invariance.table $(PKG_SOURCES) $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -x studies/bolts/interface_invariance.py)
 
-# A benchmark: one process per measurement, alternated over 5 repetitions (coupling.csv,
+# A benchmark: one process per measurement, alternated over 5 repetitions (3 for the scaling; coupling.csv,
 # scaling.csv); nothing else may run on the machine meanwhile (README).
 bench: results/bench/coupling_provenance.json
 results/bench/coupling_provenance.json: studies/bolts/bench_coupling.py $(PKG_SOURCES) \

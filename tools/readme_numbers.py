@@ -595,6 +595,78 @@ def _lab_targets(test: str) -> tuple:
     return lab_targets(test)
 
 
+def methods_fits() -> str:
+    """Each bolt method's back analysis in the pull-out (data/fitted/methods/, the PIM's
+    data/fitted/pullout.json): the start (the PIM's fit over the method's installed area),
+    the fitted values, what they achieved and in how many runs."""
+    import json
+    lines = ["| method | fitted | start -> fitted | achieved (kN/m at mm) | runs | accepted |",
+             "|---|---|---|---|---|---|"]
+    pim = json.loads((REPO / "data/fitted/pullout.json").read_text())
+    files = [("pim", pim)] + [(p.stem.replace("pullout_", ""), json.loads(p.read_text()))
+                              for p in sorted((REPO / "data/fitted/methods").glob("pullout_*.json"))]
+    for method, f in files:
+        start = f.get("parameters", {}).get("start", {})
+        moves = "; ".join(f"{n.replace('interface_', '')}: "
+                          + (f"{start[n]:.3g} -> " if n in start else "") + f"{v:.3g}"
+                          for n, v in f["fitted"].items())
+        a = f["achieved"]
+        lines.append(f"| {method} | {', '.join(f['fitted'])} | {moves} | "
+                     f"{a['peak_kN_per_m']:.1f} at {a['disp_at_peak_mm']:.2f} | {f['runs']} | "
+                     f"{'yes' if f['accepted'] else 'no'} |")
+    return "\n".join(lines)
+
+
+def methods_pareto() -> str:
+    """The methods at each resolution (results/methods/pareto.csv): errors against the lab
+    (mean over the seeds run, their range), particles, wall time, ms per step."""
+    t = pd.read_csv(REPO / "results/methods/pareto.csv")
+    lines = ["| method | d / mean diameter | seeds | particles | peak error | displacement error | "
+             "pre-peak stiffness error | wall time (min) | ms per step | failure |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    order = {m: k for k, m in enumerate(("pim", "pim_plain", "jcfpm_smooth_joint",
+                                          "bonded_element", "strengthened_zone"))}
+    t = t.assign(o=t.method.map(order)).sort_values(["o", "refinement", "seed"])
+    for (m, r), g in t.groupby(["method", "refinement"], sort=False):
+        def rng(c):
+            v = 100 * g[c]
+            return (f"{v.mean():+.1f}%" if len(g) == 1
+                    else f"{v.mean():+.1f}% ({v.min():+.1f} to {v.max():+.1f})")
+        lines.append(f"| {m} | {r:g} | {','.join(str(s) for s in g.seed)} | "
+                     f"{int(g.particles.mean()):,} | {rng('peak_error')} | {rng('disp_error')} | "
+                     f"{rng('stiffness_error')} | {g.wall_s.mean() / 60:.1f} | "
+                     f"{g.ms_per_step.mean():.2f} | {'/'.join(sorted(set(g.failure_mode)))} |")
+    return "\n".join(lines)
+
+
+def bench() -> str:
+    """The coupling benchmark (results/bench/coupling.csv, scaling.csv)."""
+    t = pd.read_csv(REPO / "results/bench/coupling.csv")
+    lines = ["| variant | particles | bolts | repeats | ms per step: median (min-max) | "
+             "real / total interactions | interface contacts | over no bolts |",
+             "|---|---|---|---|---|---|---|---|"]
+    for x in t.itertuples():
+        lines.append(f"| {x.variant} | {x.particles:,} | {x.bolts} | {x.repeats} | "
+                     f"{1e3 * x.median_seconds_per_step:.2f} ({1e3 * x.min_seconds_per_step:.2f}"
+                     f"-{1e3 * x.max_seconds_per_step:.2f}) | {x.real_interactions:,} / "
+                     f"{x.total_interactions:,} | {x.interface_contacts} | {x.over_no_bolts:.3f} |")
+    path = REPO / "results/bench/scaling.csv"
+    if path.exists():
+        s = pd.read_csv(path).sort_values(["particles", "bolts"])
+        lines += ["", "| variant | layout | particles | bolts | repeats | ms per step: median "
+                  "(min-max) | interface contacts | engine share (Python + law) | over no bolts |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+        for x in s.itertuples():
+            share = ("-" if not x.bolts or x.variant != "pim"
+                     else f"{100 * (x.python_share + x.law_share):.1f}%")
+            layout = x.layout if isinstance(x.layout, str) else ""
+            lines.append(f"| {x.variant} | {layout} | {x.particles:,} | {x.bolts} | {x.repeats} | "
+                         f"{1e3 * x.median_seconds_per_step:.2f} ({1e3 * x.min_seconds_per_step:.2f}"
+                         f"-{1e3 * x.max_seconds_per_step:.2f}) | {x.interface_contacts} | "
+                         f"{share} | {x.over_no_bolts:.3f} |")
+    return "\n".join(lines)
+
+
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
@@ -602,6 +674,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_kirsch": tunnel_kirsch, "grc_seeds": grc_seeds, "grc_brittle": grc_brittle,
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "table1_mechanisms": table1_mechanisms,
+          "methods_fits": methods_fits, "methods_pareto": methods_pareto, "bench": bench,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread}

@@ -16,7 +16,8 @@ the interface's included, works on real loads. Variants:
                  pairs on-joint with smoothJoint=True (the built-in smooth joint).
 Fairness. Each measurement is its own YADE process (one thread), so no variant inherits
 another's memory or caches; the variants are alternated (forward, then reversed order)
-over REPEATS repetitions and the median, minimum and maximum reported. Every variant of
+over REPEATS (5) repetitions (the scaling cases over SCALING_REPEATS, 3) and the median,
+minimum and maximum reported. Every variant of
 one particle size runs the same collider settings: sweep distance (verletDist) fixed at
 half the smallest *rock* radius (YADE's default, -0.5, would follow the bolt balls'
 smaller radius and change the rock's detection, the unfairness the issue found), and
@@ -27,7 +28,8 @@ scaling.csv and scaling.png (seconds per step against bolts, 0-208, and particle
 11,000 and 44,000, with 13 bolts), coupling_runs.csv (every measurement),
 coupling_provenance.json. Nothing else may run on the machine meanwhile.
 
-Run: yade-double -n -j1 -x studies/bolts/bench_coupling.py [--repeats=N] [--quick]
+Run: yade-double -n -j1 -x studies/bolts/bench_coupling.py [--repeats=N] [--scaling-repeats=N]
+      [--quick]
   (the driver; it starts one process per measurement: ... bench_coupling.py one ...)
 """
 import json
@@ -60,7 +62,7 @@ FINE_MEAN_D = 0.97  # the 44,000-particle slab
 TUNNEL_RADIUS, OVERBURDEN = 10.0, 86.0
 CENTRE = (WIDTH / 2, DEPTH - OVERBURDEN - TUNNEL_RADIUS)
 RADIAL_BOLTS, BOLT_LENGTH, BOLT_D = 13, 8.0, 0.3
-WARMUP, STEPS, REPEATS = 200, 1000, 5
+WARMUP, STEPS, REPEATS, SCALING_REPEATS = 200, 1000, 5, 3
 GRAVITY = (0.0, -9.81, 0.0)
 OUT = REPO / "results" / "bench"
 
@@ -317,13 +319,16 @@ def main(argv):
     repeats = next((int(a.split("=")[1]) for a in argv if a.startswith("--repeats=")), REPEATS)
     if repeats < 1:
         raise ValueError(f"--repeats (-) must be >= 1, got {repeats}")
+    scaling_repeats = next((int(a.split("=")[1]) for a in argv
+                            if a.startswith("--scaling-repeats=")), SCALING_REPEATS)
     cases = COMPARISON + ([] if "--quick" in argv else SCALING)
     # The time step of every variant of a particle size: the 13-bolt PIM scene's.
     dts = {d: in_own_process("pim", "radial", RADIAL_BOLTS, d, None)["dt_s"]
            for d in sorted({c[3] for c in cases})}
     rows = []
     for rep in range(repeats):
-        order = cases if rep % 2 == 0 else cases[::-1]
+        this = [c for c in cases if c in COMPARISON or rep < scaling_repeats]
+        order = this if rep % 2 == 0 else this[::-1]
         for variant, layout, bolts, d in order:
             row = {**in_own_process(variant, layout, bolts, d, dts[d]), "repeat": rep}
             rows.append(row)
@@ -353,6 +358,7 @@ def main(argv):
         write_text(path, text)
     write_json(OUT / "coupling_provenance.json",
                provenance({"warmup": WARMUP, "steps": STEPS, "repeats": repeats,
+                           "scaling_repeats": scaling_repeats,
                            "threads": 1, "dt_s": {str(k): v for k, v in dts.items()},
                            "gravity": GRAVITY, "cases": cases},
                           seed=1, wall_time_s=time.time() - started))
