@@ -25,7 +25,8 @@ the same time step (the 13-bolt PIM scene's stable one, measured first). Real an
 interactions are reported per variant. Timed over STEPS steps after WARMUP.
 Outputs (results/bench/): coupling.csv (the 13-bolt comparison at 11,000 particles),
 scaling.csv and scaling.png (seconds per step against bolts, 0-208, and particles,
-11,000 and 44,000, with 13 bolts), coupling_runs.csv (every measurement),
+11,000 and 43,000 (the packing tiled 2 x 2, 400 m x 384 m; a new 44,000-particle packing
+took over 35 min to generate), with 13 bolts), coupling_runs.csv (every measurement),
 coupling_provenance.json. Nothing else may run on the machine meanwhile.
 
 Run: yade-double -n -j1 -x studies/bolts/bench_coupling.py [--repeats=N] [--scaling-repeats=N]
@@ -58,7 +59,6 @@ from yade_scripts.rock.bonding import add_bonded_rock, bond_and_set_timestep, bo
 from yade_scripts.rock.specimen import SpecimenSpec, generate_packing  # noqa: E402
 
 WIDTH, DEPTH, MEAN_D = 200.0, 192.0, 1.94
-FINE_MEAN_D = 0.97  # the 44,000-particle slab
 TUNNEL_RADIUS, OVERBURDEN = 10.0, 86.0
 CENTRE = (WIDTH / 2, DEPTH - OVERBURDEN - TUNNEL_RADIUS)
 RADIAL_BOLTS, BOLT_LENGTH, BOLT_D = 13, 8.0, 0.3
@@ -67,20 +67,36 @@ GRAVITY = (0.0, -9.81, 0.0)
 OUT = REPO / "results" / "bench"
 
 
-def packing(mean_d):
-    return generate_packing(SpecimenSpec(width_m=WIDTH, height_m=DEPTH, mean_diameter_m=mean_d,
-                                         size_ratio=1.5, seed=1))
+def domain(tiles):
+    """(width m, depth m, tunnel centre m) of the slab made of tiles x tiles packings; the
+    tunnel keeps its 86 m overburden, at mid-width."""
+    width, depth = WIDTH * tiles, DEPTH * tiles
+    return width, depth, (width / 2, depth - OVERBURDEN - TUNNEL_RADIUS)
 
 
-def outside_tunnel(pk):
-    return np.hypot(*(pk.centres_m - np.array(CENTRE)).T) > TUNNEL_RADIUS + pk.radii_m
+def packing(tiles):
+    """The 200 m x 192 m packing (seed 1); tiles > 1: tiles x tiles copies side by side
+    (the larger slab of the particle scaling: its cost, not its seams, is measured)."""
+    pk = generate_packing(SpecimenSpec(width_m=WIDTH, height_m=DEPTH, mean_diameter_m=MEAN_D,
+                                       size_ratio=1.5, seed=1))
+    if tiles == 1:
+        return pk
+    shifts = [(i * WIDTH, j * DEPTH) for i in range(tiles) for j in range(tiles)]
+    tiled = Subset(pk, np.ones(len(pk.radii_m), bool))
+    tiled.centres_m = np.vstack([pk.centres_m + np.array(sh) for sh in shifts])
+    tiled.radii_m = np.tile(pk.radii_m, len(shifts))
+    return tiled
 
 
-def radial_axes(n=RADIAL_BOLTS):
+def outside_tunnel(pk, centre):
+    return np.hypot(*(pk.centres_m - np.array(centre)).T) > TUNNEL_RADIUS + pk.radii_m
+
+
+def radial_axes(n=RADIAL_BOLTS, centre=CENTRE):
     """n radial bolts from the wall, over the crown and the sidewalls (not the invert)."""
     for a in np.radians(np.linspace(-10.0, 190.0, n)):
         u = np.array([math.cos(a), math.sin(a)])
-        start = np.array(CENTRE) + (TUNNEL_RADIUS + 0.05) * u
+        start = np.array(centre) + (TUNNEL_RADIUS + 0.05) * u
         yield tuple(start), tuple(start + BOLT_LENGTH * u)
 
 
@@ -101,14 +117,14 @@ def grid_axes(n):
     return [cells[k] for k in np.linspace(0, len(cells) - 1, n).round().astype(int)]
 
 
-def bolt_axes(layout, n):
+def bolt_axes(layout, n, tiles=1):
     if n == 0:
         return []
     if layout == "radial":
-        return list(radial_axes(n))
-    if layout == "grid":
+        return list(radial_axes(n, domain(tiles)[2]))
+    if layout == "grid" and tiles == 1:
         return grid_axes(n)
-    raise ValueError(f"layout must be radial or grid, got {layout!r}")
+    raise ValueError(f"layout must be radial or grid (grid on one tile), got {layout!r}")
 
 
 class Subset:
@@ -117,15 +133,15 @@ class Subset:
         self.centres_m, self.radii_m, self.spec = pk.centres_m[keep], pk.radii_m[keep], pk.spec
 
 
-def hold_boundaries(rock_ids, mean_d):
+def hold_boundaries(rock_ids, width):
     """Bottom row fixed, lateral sides on rollers; gravity does the rest."""
     from yade import O
     for i in rock_ids:
         st = O.bodies[i].state
         x, y = st.pos[0], st.pos[1]
-        if y < mean_d:
+        if y < MEAN_D:
             st.blockedDOFs = "xyzXYZ"
-        elif x < mean_d or x > WIDTH - mean_d:
+        elif x < MEAN_D or x > width - MEAN_D:
             st.blockedDOFs = "x" + PLANAR_BLOCKED_DOFS
 
 
@@ -139,13 +155,14 @@ def fix_collider(sub):
     return verlet
 
 
-def build_cpm(axes, mean_d):
+def build_cpm(axes, tiles):
     from yade import O
     O.reset()
-    pk = packing(mean_d)
-    sub = Subset(pk, outside_tunnel(pk))
-    hold_boundaries(add_bonded_rock(sub, GENERIC_ROCK), mean_d)
-    t = slab_thickness_m(mean_d)
+    pk = packing(tiles)
+    width, _, centre = domain(tiles)
+    sub = Subset(pk, outside_tunnel(pk, centre))
+    hold_boundaries(add_bonded_rock(sub, GENERIC_ROCK), width)
+    t = slab_thickness_m(MEAN_D)
     pim = PimInterface(InterfaceParameters.paper_tunnel(), t) if axes else None
     O.engines = scene.planar_engines(interaction_radius_factor=bonding_radius_factor(pk),
                                      after_interactions=[pim.engine()] if pim else [],
@@ -157,14 +174,15 @@ def build_cpm(axes, mean_d):
     return pim, len(sub.radii_m), verlet
 
 
-def build_jcfpm(axes, mean_d):
+def build_jcfpm(axes, tiles):
     """All-JCFpm peer: bonded rock, bonded bolt balls, bolt-rock pairs on-joint."""
     from yade import O, utils
     from yade import wrapper as w
     O.reset()
-    pk = packing(mean_d)
-    sub = Subset(pk, outside_tunnel(pk))
-    t = slab_thickness_m(mean_d)
+    pk = packing(tiles)
+    width, _, centre = domain(tiles)
+    sub = Subset(pk, outside_tunnel(pk, centre))
+    t = slab_thickness_m(MEAN_D)
     itf = InterfaceParameters.paper_tunnel()
     rock = O.materials.append(w.JCFpmMat(
         young=GENERIC_ROCK.young_Pa, poisson=GENERIC_ROCK.ks_over_kn, density=2600.0,
@@ -189,7 +207,7 @@ def build_jcfpm(axes, mean_d):
         b = utils.sphere((float(x), float(y), 0.0), float(rr), material=rock)
         b.state.blockedDOFs = PLANAR_BLOCKED_DOFS
         rock_ids.append(O.bodies.append(b))
-    hold_boundaries(rock_ids, mean_d)
+    hold_boundaries(rock_ids, width)
     centres = sub.centres_m
     for start, end in axes:
         a, e = np.array(start), np.array(end)
@@ -228,14 +246,14 @@ def build_jcfpm(axes, mean_d):
     return None, len(rock_ids), verlet
 
 
-def measure(variant, layout, bolts, mean_d, dt):
+def measure(variant, layout, bolts, tiles, dt):
     """One measurement in this process: build, warm up, time STEPS steps (dt None: the
     scene's own stable step, which is returned as dt_s)."""
     from yade import O, utils
-    axes = bolt_axes(layout, bolts)
+    axes = bolt_axes(layout, bolts, tiles)
     build_started = time.perf_counter()
-    pim, particles, verlet = (build_jcfpm(axes, mean_d) if variant == "jcfpm_smooth"
-                              else build_cpm(axes, mean_d))
+    pim, particles, verlet = (build_jcfpm(axes, tiles) if variant == "jcfpm_smooth"
+                              else build_cpm(axes, tiles))
     build_s = time.perf_counter() - build_started
     O.dt = stable_timestep_s(pim, 0.5) if dt is None else dt
     O.run(WARMUP, True)
@@ -246,7 +264,7 @@ def measure(variant, layout, bolts, mean_d, dt):
     elapsed = time.perf_counter() - started
     real = sum(1 for i in O.interactions if i.isReal)
     return {"variant": variant, "layout": layout if bolts else "", "bolts": bolts,
-            "mean_diameter_m": mean_d, "particles": particles, "dt_s": O.dt,
+            "tiles": tiles, "particles": particles, "dt_s": O.dt,
             "verlet_dist_m": verlet, "threads": O.numThreads, "build_s": build_s,
             "seconds_per_step": elapsed / STEPS,
             "python_share": (pim.seconds_in_engine - pim.seconds_in_law) / elapsed
@@ -257,12 +275,12 @@ def measure(variant, layout, bolts, mean_d, dt):
             "kinetic_energy_J": float(utils.kineticEnergy())}
 
 
-def in_own_process(variant, layout, bolts, mean_d, dt):
+def in_own_process(variant, layout, bolts, tiles, dt):
     """measure() in a fresh YADE process (one thread); its row."""
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
         out = f.name
     args = ["yade-double", "-n", "-j1", "-x", str(REPO / "studies/bolts/bench_coupling.py"),
-            "one", variant, layout, str(bolts), repr(mean_d), repr(dt), out]
+            "one", variant, layout, str(bolts), str(tiles), repr(dt), out]
     done = subprocess.run(args, cwd=REPO, capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"benchmark process {args[5:]} failed ({done.returncode}):\n"
@@ -272,11 +290,11 @@ def in_own_process(variant, layout, bolts, mean_d, dt):
     return row
 
 
-# (variant, layout, bolts, mean diameter m): the fair comparison first, then the scaling.
-COMPARISON = [("no_bolts", "", 0, MEAN_D), ("pim", "radial", RADIAL_BOLTS, MEAN_D),
-              ("jcfpm_smooth", "radial", RADIAL_BOLTS, MEAN_D)]
-SCALING = [("pim", "grid", n, MEAN_D) for n in (13, 52, 208)] + [
-    ("no_bolts", "", 0, FINE_MEAN_D), ("pim", "radial", RADIAL_BOLTS, FINE_MEAN_D)]
+# (variant, layout, bolts, tiles): the fair comparison first, then the scaling.
+COMPARISON = [("no_bolts", "", 0, 1), ("pim", "radial", RADIAL_BOLTS, 1),
+              ("jcfpm_smooth", "radial", RADIAL_BOLTS, 1)]
+SCALING = [("pim", "grid", n, 1) for n in (13, 52, 208)] + [
+    ("no_bolts", "", 0, 2), ("pim", "radial", RADIAL_BOLTS, 2)]
 
 
 def summarise(runs, keys):
@@ -297,7 +315,7 @@ def summarise(runs, keys):
 def scaling_figure(scaling):
     import matplotlib.pyplot as plt
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    coarse = scaling[scaling.mean_diameter_m == MEAN_D].sort_values("bolts")
+    coarse = scaling[scaling.tiles == 1].sort_values("bolts")
     for layout, g in coarse.groupby("layout"):
         a.errorbar(g.bolts, 1e3 * g.median_seconds_per_step,
                    yerr=[1e3 * (g.median_seconds_per_step - g.min_seconds_per_step),
@@ -323,20 +341,20 @@ def main(argv):
                             if a.startswith("--scaling-repeats=")), SCALING_REPEATS)
     cases = COMPARISON + ([] if "--quick" in argv else SCALING)
     # The time step of every variant of a particle size: the 13-bolt PIM scene's.
-    dts = {d: in_own_process("pim", "radial", RADIAL_BOLTS, d, None)["dt_s"]
-           for d in sorted({c[3] for c in cases})}
+    dts = {n: in_own_process("pim", "radial", RADIAL_BOLTS, n, None)["dt_s"]
+           for n in sorted({c[3] for c in cases})}
     rows = []
     for rep in range(repeats):
         this = [c for c in cases if c in COMPARISON or rep < scaling_repeats]
         order = this if rep % 2 == 0 else this[::-1]
-        for variant, layout, bolts, d in order:
-            row = {**in_own_process(variant, layout, bolts, d, dts[d]), "repeat": rep}
+        for variant, layout, bolts, tiles in order:
+            row = {**in_own_process(variant, layout, bolts, tiles, dts[tiles]), "repeat": rep}
             rows.append(row)
             print(row, flush=True)
     runs = pd.DataFrame(rows)
-    keys = ["variant", "layout", "bolts", "mean_diameter_m"]
+    keys = ["variant", "layout", "bolts", "tiles"]
     table = summarise(runs, keys)
-    comparison = table[table.mean_diameter_m == MEAN_D].merge(
+    comparison = table[table.tiles == 1].merge(
         pd.DataFrame([dict(zip(keys, c)) for c in COMPARISON]), on=keys)
     base = comparison.set_index("variant").median_seconds_per_step["no_bolts"]
     comparison["over_no_bolts"] = comparison.median_seconds_per_step / base
@@ -347,9 +365,9 @@ def main(argv):
     texts = {OUT / "coupling.csv": comparison[columns].to_csv(index=False, float_format="%.5g"),
              OUT / "coupling_runs.csv": runs.to_csv(index=False, float_format="%.6g")}
     if "--quick" not in argv:
-        no_bolts = table[table.variant == "no_bolts"].set_index("mean_diameter_m")
+        no_bolts = table[table.variant == "no_bolts"].set_index("tiles")
         table["over_no_bolts"] = [r.median_seconds_per_step
-                                  / no_bolts.median_seconds_per_step.get(r.mean_diameter_m,
+                                  / no_bolts.median_seconds_per_step.get(r.tiles,
                                                                          float("nan"))
                                   for r in table.itertuples()]
         texts[OUT / "scaling.csv"] = table.to_csv(index=False, float_format="%.5g")
@@ -366,8 +384,8 @@ def main(argv):
 
 
 def one(argv):
-    variant, layout, bolts, mean_d, dt, out = argv
-    row = measure(variant, layout, int(bolts), float(mean_d),
+    variant, layout, bolts, tiles, dt, out = argv
+    row = measure(variant, layout, int(bolts), int(tiles),
                   None if dt == "None" else float(dt))
     with open(out, "w") as f:
         json.dump(row, f)
