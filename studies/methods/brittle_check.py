@@ -33,6 +33,9 @@ from yade_scripts.rock.materials import load_material  # noqa: E402
 
 OUT = REPO / "results" / "methods" / "brittle_check"
 RULES = {"brittle": True, "plastic": False}
+PLASTIC_STROKE_M = 0.006
+"""A plastic interface holds its strength instead of dropping, so its run is stopped at
+6 mm (1.5 times the lab's displacement at peak) rather than the pull-out's 10 mm (m)."""
 
 
 def run(rule: str, refinement: float):
@@ -44,7 +47,8 @@ def run(rule: str, refinement: float):
     case = lab_cases.base_case("pullout")
     case = case.replace(
         interface=dataclasses.replace(case.interface, cohesion_breaks_on_slip=RULES[rule]),
-        mean_diameter_m=load_material(case.material).mean_diameter_m / refinement)
+        mean_diameter_m=load_material(case.material).mean_diameter_m / refinement,
+        max_displacement_m=PLASTIC_STROKE_M if rule == "plastic" else case.max_displacement_m)
     result = lab_cases.run(case)
     name = f"{rule}_r{refinement:g}"
     print(f"[{name}] {result.summary()}", flush=True)
