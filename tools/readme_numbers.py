@@ -639,6 +639,12 @@ def methods_pareto() -> str:
     return "\n".join(lines)
 
 
+def _ms_per_step(x) -> str:
+    """'median (min-max)' in ms of a benchmark row."""
+    return (f"{1e3 * x.median_seconds_per_step:.2f} ({1e3 * x.min_seconds_per_step:.2f}"
+            f"-{1e3 * x.max_seconds_per_step:.2f})")
+
+
 def bench() -> str:
     """The coupling benchmark (results/bench/coupling.csv, scaling.csv)."""
     t = pd.read_csv(REPO / "results/bench/coupling.csv")
@@ -647,8 +653,7 @@ def bench() -> str:
              "|---|---|---|---|---|---|---|---|"]
     for x in t.itertuples():
         lines.append(f"| {x.variant} | {x.particles:,} | {x.bolts} | {x.repeats} | "
-                     f"{1e3 * x.median_seconds_per_step:.2f} ({1e3 * x.min_seconds_per_step:.2f}"
-                     f"-{1e3 * x.max_seconds_per_step:.2f}) | {x.real_interactions:,} / "
+                     f"{_ms_per_step(x)} | {x.real_interactions:,} / "
                      f"{x.total_interactions:,} | {x.interface_contacts} | {x.over_no_bolts:.3f} |")
     path = REPO / "results/bench/scaling.csv"
     if path.exists():
@@ -661,8 +666,7 @@ def bench() -> str:
                      else f"{100 * (x.python_share + x.law_share):.1f}%")
             layout = x.layout if isinstance(x.layout, str) else ""
             lines.append(f"| {x.variant} | {layout} | {x.particles:,} | {x.bolts} | {x.repeats} | "
-                         f"{1e3 * x.median_seconds_per_step:.2f} ({1e3 * x.min_seconds_per_step:.2f}"
-                         f"-{1e3 * x.max_seconds_per_step:.2f}) | {x.interface_contacts} | "
+                         f"{_ms_per_step(x)} | {x.interface_contacts} | "
                          f"{share} | {x.over_no_bolts:.3f} |")
     return "\n".join(lines)
 
