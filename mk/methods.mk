@@ -21,3 +21,14 @@ results/methods/pullout_runs/%.json: $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA)
 
 results/methods/pareto.csv: $(METHOD_RUNS)
 	$(YADE) -n -j1 -x $(METHODS_STUDY) collect
+
+# Why the PIM's peak drifts with resolution: the same case without surplus force recapture.
+.PHONY: methods-recapture-check
+RC_DIR := results/methods/recapture_check
+methods-recapture-check: results/methods/recapture_check.csv
+results/methods/recapture_check.csv: studies/methods/recapture_check.py $(LAB_DATA) \
+        results/methods/pullout_runs/pim_r1_s1.json results/methods/pullout_runs/pim_r1.5_s1.json | engines
+	@mkdir -p $(RC_DIR)
+	$(call if-stale,$(RC_DIR)/no_recapture_r1.json,$(YADE) -n -j1 -x studies/methods/recapture_check.py 1)
+	$(call if-stale,$(RC_DIR)/no_recapture_r1.5.json,$(YADE) -n -j1 -x studies/methods/recapture_check.py 1.5)
+	$(YADE) -n -j1 -x studies/methods/recapture_check.py collect
