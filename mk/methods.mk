@@ -32,3 +32,26 @@ results/methods/recapture_check.csv: studies/methods/recapture_check.py $(LAB_DA
 	$(call if-stale,$(RC_DIR)/no_recapture_r1.json,$(YADE) -n -j1 -x studies/methods/recapture_check.py 1)
 	$(call if-stale,$(RC_DIR)/no_recapture_r1.5.json,$(YADE) -n -j1 -x studies/methods/recapture_check.py 1.5)
 	$(YADE) -n -j1 -x studies/methods/recapture_check.py collect
+
+# The stability map (issue 12, item 3): time-step scan and sliding to 5 d per method, the
+# interface stiffness scan for the methods with an interface law, the density scan for (a).
+# The scan's first factor (0.5) stands for the whole scan.
+.PHONY: methods-stability
+STAB_STUDY := studies/methods/stability.py
+STAB_DIR   := results/methods/stability
+STAB_RUNS  := $(foreach m,pim $(METHOD_NAMES),$(STAB_DIR)/timestep_$(m)_0.5.json $(STAB_DIR)/sliding_$(m).json) \
+              $(foreach m,pim pim_plain jcfpm_smooth_joint,$(foreach k,1e+07 1e+08 1e+09 1e+10 1e+11,\
+                $(STAB_DIR)/interface_stiffness_$(m)_$(k).json)) \
+              $(foreach s,1 3 12 48 192,$(STAB_DIR)/density_pim_$(s).json)
+methods-stability: results/methods/stability.csv
+$(STAB_DIR)/timestep_%_0.5.json: $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) timestep $*)
+$(STAB_DIR)/sliding_%.json: $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) sliding $*)
+$(STAB_DIR)/interface_stiffness_%.json: $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) interface_stiffness \
+	    $(word 1,$(subst _1e, 1e,$*)) $(word 2,$(subst _1e, 1e,$*)))
+$(STAB_DIR)/density_pim_%.json: $(STAB_STUDY) $(METHODS_STUDY) $(LAB_DATA) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) density pim $*)
+results/methods/stability.csv: $(STAB_RUNS)
+	$(YADE) -n -j1 -x $(STAB_STUDY) collect

@@ -1,5 +1,6 @@
 """The study scripts' own computations that their results rest on: the methods study's
-pre-peak stiffness and Pareto front, the benchmark's bolt layouts."""
+pre-peak stiffness and Pareto front, the stability map's energy and outcome rules, the
+benchmark's bolt layouts."""
 import importlib.util
 import math
 import sys
@@ -22,6 +23,11 @@ def _load(relative):
 @pytest.fixture(scope="module")
 def methods_study():
     return _load("studies/methods/pullout_methods.py")
+
+
+@pytest.fixture(scope="module")
+def stability():
+    return _load("studies/methods/stability.py")
 
 
 @pytest.fixture(scope="module")
@@ -63,3 +69,54 @@ def test_grid_bolts_are_distinct_inside_and_clear_of_the_tunnel(bench, n):
 def test_grid_refuses_more_bolts_than_it_holds(bench):
     with pytest.raises(ValueError, match="bolts"):
         bench.grid_axes(10_000)
+
+
+def _leapfrog_energies(stability, omega_dt, steps=4000):
+    """A unit mass on a unit spring, leapfrog as YADE steps it, its energy paired as the
+    stability probe pairs it, and the plain 0.5 m v^2 at half steps beside it."""
+    dt = omega_dt  # omega = 1
+    x, v_half = 1.0, 0.0
+    paired, plain = [], []
+    for _ in range(steps):
+        v_next = v_half - dt * x
+        one = [(1.0, 1.0, 1.0, 0.0, 0.0, 0.0)]
+        paired.append(stability.paired_kinetic_energy_J(
+            one, [(v_half, 0, 0, 0, 0, 0)], [(v_next, 0, 0, 0, 0, 0)]) + 0.5 * x * x)
+        plain.append(0.5 * v_next * v_next + 0.5 * x * x)
+        x, v_half = x + dt * v_next, v_next
+    return paired, plain
+
+
+def test_paired_energy_is_conserved_below_the_critical_step_and_not_above(stability):
+    paired, plain = _leapfrog_energies(stability, 1.9)   # omega dt = 1.9 < 2
+    assert stability.energy_drift(paired) < 1e-9
+    assert stability.energy_drift(plain) > 0.5           # what the pairing avoids
+    paired, _ = _leapfrog_energies(stability, 2.02, steps=500)  # just above the limit
+    assert stability.energy_drift(paired) > 1e6
+
+
+def test_energy_drift_of_a_non_finite_run_is_infinite(stability):
+    assert stability.energy_drift([1.0, float("nan")]) == math.inf
+
+
+def test_sliding_outcome_tells_plateau_rise_and_fall(stability):
+    u = np.linspace(0.0, 5.0, 501)
+    peak = np.where(u < 0.5, 200.0 * u, 100.0)
+    assert stability.sliding_outcome(u, peak)["outcome"] == "plateau"
+    assert stability.sliding_outcome(u, np.where(u < 3.0, peak, 100.0 + 30.0 * (u - 3.0)))[
+        "outcome"] == "rise"
+    assert stability.sliding_outcome(u, np.where(u < 3.0, peak, 100.0 - 30.0 * (u - 3.0)))[
+        "outcome"] == "fall"
+    assert stability.sliding_outcome(u[u < 3.5], peak[u < 3.5])["outcome"] == "not reached"
+
+
+def test_timestep_row_gives_the_largest_stable_factor_below_the_first_unstable(stability):
+    def run(f, stable):
+        return {"probe": "timestep", "method": "pim", "value": f, "stable": stable,
+                "energy_drift": 1e-4 if stable else 10.0, "periods": 3.0, "steps": 60000,
+                "dt_crit_s": 1e-6, "limits_s": {"combined": 1e-6}}
+    runs = [run(0.5, True), run(1.0, True), run(1.5, False), run(1.25, True),
+            run(1.375, False)]
+    (row,) = stability.rows_of(runs)
+    assert row["value"] == 1.25
+    assert row["outcome"] == "stable to 1.25, unstable at 1.375"
