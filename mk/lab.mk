@@ -45,3 +45,12 @@ $(T1_DIR)/summary.csv: studies/lab/table1_mechanisms.py $(LAB_DATA) $(PKG_SOURCE
 	@for f in $(wildcard $(T1_DIR)/psi*.json); do $(PY) tools/stale.py $$f || rm -f $$f; done
 	$(YADE) -n -j1 -x studies/lab/table1_mechanisms.py --psi 0,10,1
 	$(YADE) -n -j1 -x studies/lab/table1_mechanisms.py --psi 0 --confining-MPa 1,2,4
+
+# Where the lab cases depart from Table 1, with the measured reason for each (issue 13
+# item 5); reads stored results only (no YADE).
+.PHONY: table1-deviation
+table1-deviation: results/lab/table1_deviation.csv
+results/lab/table1_deviation.csv: studies/lab/table1_deviation.py data/fitted/pullout.json \
+        data/fitted/shear.json results/pullout/summary.csv results/pullout/quasi_static_checks.csv \
+        results/shear/sensitivity.csv results/pullout/table1_mechanisms/summary.csv
+	$(PY) studies/lab/table1_deviation.py

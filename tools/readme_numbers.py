@@ -639,6 +639,37 @@ def methods_pareto() -> str:
     return "\n".join(lines)
 
 
+def table1_deviation() -> str:
+    """Where the lab cases depart from Table 1 (results/lab/table1_deviation.csv)."""
+    t = pd.read_csv(REPO / "results/lab/table1_deviation.csv")
+    lines = ["| test | parameter | used | Table 1 | ratio | why (measured) |",
+             "|---|---|---|---|---|---|"]
+    for x in t.itertuples():
+        def v(a):
+            try:
+                return f"{float(a):.3g} {x.unit}".replace(" -", "")
+            except ValueError:
+                return str(a)
+        ratio = "-" if pd.isna(x.ratio) else f"{x.ratio:.3g}"
+        lines.append(f"| {x.test} | {x.parameter} | {v(x.used)} | {v(x.table1)} | {ratio} | "
+                     f"{x.why} |")
+    return "\n".join(lines)
+
+
+def methods_stability() -> str:
+    """The stability map (results/methods/stability.csv), one row per probe and method."""
+    t = pd.read_csv(REPO / "results/methods/stability.csv")
+    order = {m: k for k, m in enumerate(("pim", "pim_plain", "jcfpm_smooth_joint",
+                                          "bonded_element", "strengthened_zone"))}
+    probes = {p: k for k, p in enumerate(("timestep", "sliding", "interface_stiffness",
+                                          "density"))}
+    t = t.assign(o=t.method.map(order), q=t.probe.map(probes)).sort_values(["q", "o", "value"])
+    lines = ["| probe | method | value | outcome | measured |", "|---|---|---|---|---|"]
+    for x in t.itertuples():
+        lines.append(f"| {x.probe} | {x.method} | {x.value:g} | {x.outcome} | {x.note} |")
+    return "\n".join(lines)
+
+
 def _ms_per_step(x) -> str:
     """'median (min-max)' in ms of a benchmark row."""
     return (f"{1e3 * x.median_seconds_per_step:.2f} ({1e3 * x.min_seconds_per_step:.2f}"
@@ -679,6 +710,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "table1_mechanisms": table1_mechanisms,
           "methods_fits": methods_fits, "methods_pareto": methods_pareto, "bench": bench,
+          "methods_stability": methods_stability, "table1_deviation": table1_deviation,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread}

@@ -31,6 +31,11 @@ def stability():
 
 
 @pytest.fixture(scope="module")
+def deviation():
+    return _load("studies/lab/table1_deviation.py")
+
+
+@pytest.fixture(scope="module")
 def bench():
     return _load("studies/bolts/bench_coupling.py")
 
@@ -120,3 +125,16 @@ def test_timestep_row_gives_the_largest_stable_factor_below_the_first_unstable(s
     (row,) = stability.rows_of(runs)
     assert row["value"] == 1.25
     assert row["outcome"] == "stable to 1.25, unstable at 1.375"
+
+
+def test_every_changed_table1_field_is_a_deviation_row(deviation):
+    import dataclasses
+    from yade_scripts.bolts.body import BoltBodyParameters
+    from yade_scripts.bolts.interface import InterfaceParameters
+    from yade_scripts.lab.pullout import PullOutTest
+    itf, body = InterfaceParameters.paper_lab("pullout"), BoltBodyParameters.paper_lab("pullout")
+    case = PullOutTest(interface=dataclasses.replace(itf, cohesion_Pa=1e5), body=body,
+                       bolt_density_scale=4.0)
+    rows = deviation.deviations(case, itf, body)
+    assert rows == [("interface.cohesion_Pa", "Pa", 1e5, 0.0), ("bolt_density_scale", "-", 4.0, 1.0)]
+    assert deviation.deviations(PullOutTest(interface=itf, body=body), itf, body) == []

@@ -1,0 +1,159 @@
+"""Where the lab cases as run depart from the paper's Table 1, and the measured reason for
+each (issue 13, item 5): results/lab/table1_deviation.csv.
+
+Method. Each test's base case as every lab study runs it (lab.cases.base_case: Table 1 with
+the study settings and the back-analysed values) is compared field by field with Table 1's
+interface and bolt body (InterfaceParameters.paper_lab, BoltBodyParameters.paper_lab), and
+the mass scaling with none. Every field that differs is a row: used, table1, ratio and why.
+The reasons are read from stored results, so a changed result changes the sentence:
+  * pull-out cohesion: Table 1's interface (c = 0) in the pull-out, from the Table 1
+    mechanisms study (results/pullout/table1_mechanisms/summary.csv, psi 0, no confinement);
+  * pull-out shear stiffness: the fitted case's displacement at peak against c / k_s, the
+    brittle law's closed form, and that closed form at Table 1's k_s;
+  * pull-out mass scaling: the quasi-static check at half the scaling
+    (results/pullout/quasi_static_checks.csv);
+  * direct shear bond shear strength and interface normal stiffness: the sensitivity runs
+    at half and twice the fitted values (results/shear/sensitivity.csv), and the force a
+    Table 1 bond carries before it breaks (CohFrict bonds break on force: bolts/body.py).
+A field with no stored reason gets "no measured reason stored", so a new deviation cannot
+pass unexplained.
+
+Run: /usr/bin/python3 studies/lab/table1_deviation.py   (no YADE; reads stored results)
+"""
+import dataclasses
+import math
+import os
+import sys
+
+sys.path.insert(0, os.getcwd())
+
+import pandas as pd  # noqa: E402
+
+from yade_scripts.bolts.body import BoltBodyParameters  # noqa: E402
+from yade_scripts.bolts.interface import InterfaceParameters  # noqa: E402
+from yade_scripts.common.atomic_write import write_csv  # noqa: E402
+from yade_scripts.common.provenance import REPO  # noqa: E402
+from yade_scripts.lab import cases as lab_cases  # noqa: E402
+
+OUT = REPO / "results" / "lab" / "table1_deviation.csv"
+COLUMNS = ["test", "parameter", "unit", "used", "table1", "ratio", "why"]
+NO_REASON = "no measured reason stored"
+
+
+def _unit(name: str) -> str:
+    for suffix, unit in (("_N_per_m3", "N/m^3"), ("_N_per_m", "N/m"), ("_Pa", "Pa"),
+                         ("_kg_per_m3", "kg/m^3"), ("_deg", "deg")):
+        if name.endswith(suffix):
+            return unit
+    return "-"
+
+
+def deviations(case, table1_interface, table1_body) -> list:
+    """(parameter, unit, used, table1) of every interface and body field that differs, and
+    the mass scaling."""
+    rows = []
+    for group, used, paper in (("interface", case.interface, table1_interface),
+                               ("body", case.body, table1_body)):
+        for f in dataclasses.fields(paper):
+            a, b = getattr(used, f.name), getattr(paper, f.name)
+            if isinstance(a, float) and isinstance(b, float) and math.isclose(a, b, rel_tol=1e-12):
+                continue
+            if a != b:
+                rows.append((f"{group}.{f.name}", _unit(f.name), a, b))
+    scale = getattr(case, "bolt_density_scale", 1.0)
+    if scale != 1.0:
+        rows.append(("bolt_density_scale", "-", scale, 1.0))
+    return rows
+
+
+def _csv(relative):
+    path = REPO / relative
+    return pd.read_csv(path) if path.exists() else None
+
+
+def reasons(test: str, case) -> dict:
+    """parameter -> why, from the stored results (module docstring)."""
+    why = {}
+    if test == "pullout":
+        peak_kN, disp_mm = lab_cases.lab_targets("pullout")
+        mech = _csv("results/pullout/table1_mechanisms/summary.csv")
+        if mech is not None:
+            r = mech[(mech.dilation_angle_deg == 0) & (mech.confining_stress_Pa == 0)]
+            if len(r):
+                why["interface.cohesion_Pa"] = (
+                    f"with Table 1's interface (c = 0, mu 0.83, no dilation) the pull-out "
+                    f"carries {r.peak_kN_per_m.iloc[0]:.1f} kN/m (Table 1 mechanisms run, "
+                    f"bolt included): an unconfined block puts no normal stress on the "
+                    f"interface; c is fitted to the lab's {peak_kN:g} kN (per m of thickness)")
+        itf = case.interface
+        paper_ks = InterfaceParameters.paper_lab("pullout").shear_stiffness_N_per_m3
+        fitted = lab_cases.load_fitted("pullout")
+        runs = _csv("results/pullout/summary.csv")
+        u = runs[runs.case == "base"].disp_at_peak_mm.iloc[0] if (
+            runs is not None and "case" in runs and (runs.case == "base").any()) else None
+        closed = 1e3 * itf.cohesion_Pa / itf.shear_stiffness_N_per_m3
+        if "interface_shear_stiffness_N_per_m3" in fitted:
+            why["interface.shear_stiffness_N_per_m3"] = (
+                f"the brittle interface peaks when its contacts slip, at c / k_s = "
+                f"{closed:.2f} mm" + (f" (the fitted base case: {u:.2f} mm)" if u else "")
+                + f"; at Table 1's k_s that is {1e3 * itf.cohesion_Pa / paper_ks:.2f} mm "
+                f"against the lab's {disp_mm:g} mm")
+        if itf.cohesion_breaks_on_slip:
+            why["interface.cohesion_breaks_on_slip"] = (
+                "Table 1 has no cohesion to break; the fitted cohesion is brittle (lost at a "
+                "contact's first slip), a modelling choice that goes with the fitted c")
+        qs = _csv("results/pullout/quasi_static_checks.csv")
+        if qs is not None and (qs.check == "base_half_mass_scaling").any():
+            r = qs[qs.check == "base_half_mass_scaling"].iloc[0]
+            why["bolt_density_scale"] = (
+                f"mass scaling for the time step (the Table 1 bolt's own step is below the "
+                f"concrete's, lab.cases); half the scaling moves the peak by "
+                f"{100 * r.rel_change:+.2f}%")
+    else:
+        peak_kN, disp_mm = lab_cases.lab_targets("shear")
+        sens = _csv("results/shear/sensitivity.csv")
+        for name, field, what in (
+                ("bond_shear_strength_Pa", "body.bond_shear_strength_Pa", "peak"),
+                ("interface_normal_stiffness_N_per_m3", "interface.normal_stiffness_N_per_m3",
+                 "displacement at peak")):
+            if sens is None:
+                continue
+            s = sens[sens.parameter == name].sort_values("value")
+            if len(s) < 2:
+                continue
+            used = getattr(case.body if field.startswith("body") else case.interface,
+                           field.split(".")[1])
+            pts = "; ".join(f"x{v / used:.2g}: {p:.1f} kN/m at {d:.1f} mm"
+                            for v, p, d in zip(s.value, s.peak_kN, s.disp_at_peak_mm))
+            text = (f"fitted to the lab's {peak_kN:g} kN (per m of thickness) at {disp_mm:g} mm; "
+                    f"around the fit the {what} follows it ({pts})")
+            if name == "bond_shear_strength_Pa":
+                paper = BoltBodyParameters.paper_lab("shear").bond_shear_strength_Pa
+                width = 2.0 * 0.5 * case.bolt_diameter_m
+                text += (f"; a Table 1 bond carries {paper * width / 1e3:,.0f} kN per m of "
+                         f"thickness in shear before it breaks (strength x 2R), "
+                         f"{paper * width / 1e3 / peak_kN:,.0f} times the lab's peak, because "
+                         f"CohFrict bonds break on force, not on bending moment (not run at "
+                         f"Table 1's value)")
+            why[field] = text
+    return why
+
+
+def table() -> pd.DataFrame:
+    rows = []
+    for test in lab_cases.TESTS:
+        case = lab_cases.base_case(test)
+        why = reasons(test, case)
+        for name, unit, used, paper in deviations(case, InterfaceParameters.paper_lab(test),
+                                                  BoltBodyParameters.paper_lab(test)):
+            ratio = (used / paper if isinstance(used, float) and paper
+                     else (math.inf if isinstance(used, float) else math.nan))
+            rows.append({"test": test, "parameter": name, "unit": unit, "used": used,
+                         "table1": paper, "ratio": ratio, "why": why.get(name, NO_REASON)})
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+if __name__ == "__main__":
+    t = table()
+    write_csv(OUT, t)
+    print(t.to_string(index=False))
