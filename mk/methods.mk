@@ -55,3 +55,13 @@ $(STAB_DIR)/density_pim_%.json: $(STAB_STUDY) $(METHODS_STUDY) $(LAB_DATA) | eng
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) density pim $*)
 results/methods/stability.csv: $(STAB_RUNS)
 	$(YADE) -n -j1 -x $(STAB_STUDY) collect
+
+# The basic tunnel case with method (b) beside the tunnel study's (a) and unsupported case.
+.PHONY: methods-tunnel
+methods-tunnel: results/methods/tunnel.csv
+results/methods/tunnel/pim_plain_bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3_s1.json: \
+        studies/methods/tunnel_methods.py data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	@mkdir -p results/methods/tunnel/raw
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/methods/tunnel_methods.py run pim_plain)
+results/methods/tunnel.csv: results/methods/tunnel/pim_plain_bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3_s1.json
+	$(YADE) -n -j1 -x studies/methods/tunnel_methods.py collect
