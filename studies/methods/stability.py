@@ -17,7 +17,8 @@ Probes
    rotational, plus the elastic energy of every spring: YADE's interactions, F^2 / 2k per
    normal and shear spring and M^2 / 2k per bending and twisting one, and the PIM's
    contacts, F^2 / 2 k A) is sampled every SAMPLE_STEPS. Stable: the energy stays within
-   1% of its start for the whole run, which lasts 20 periods of the bolt's mean axial
+   1% of its start for the whole run (the drift: the least-squares line through the
+   samples, energy_drift; the largest swing about the start is recorded too), which lasts 20 periods of the bolt's mean axial
    velocity or MAX_STEPS, whichever comes first. The pull-out mode's period is about
    20,000 steps at dt_crit / 2, so the runs end at MAX_STEPS after 1.5-6 periods (recorded);
    an unstable step grows from round-off by orders of magnitude within that.
@@ -150,7 +151,23 @@ def paired_kinetic_energy_J(masses, v_before, v_after) -> float:
 
 
 def energy_drift(energies) -> float:
-    """Largest |E - E0| / E0 over a run's samples (inf if any is not finite)."""
+    """The total energy's secular drift over a run (-): the least-squares line through the
+    samples, its rise or fall over the run, over the first sample's energy (inf if any
+    sample is not finite). A line, because the energy read swings with the oscillation's
+    phase where a contact law is not exactly F^2 / 2k (up to 1.1% in the bonded element's
+    bonds, returning to its start every period): a swing is not a drift."""
+    e = np.asarray(energies, float)
+    if not np.all(np.isfinite(e)) or e[0] <= 0:
+        return math.inf
+    if len(e) < 2:
+        return 0.0
+    x = np.arange(len(e), dtype=float)
+    slope = np.polyfit(x, e, 1)[0]
+    return float(abs(slope) * (len(e) - 1) / e[0])
+
+
+def energy_swing(energies) -> float:
+    """Largest |E - E0| / E0 over a run's samples (-): drift and phase swing together."""
     e = np.asarray(energies, float)
     if not np.all(np.isfinite(e)) or e[0] <= 0:
         return math.inf
@@ -196,15 +213,17 @@ def run_timestep(method: BoltMethod, factor: float) -> dict:
     while True:
         O.run(SAMPLE_STEPS, True)
         sample()
-        drift = energy_drift([s[3] for s in samples])
+        swing = energy_swing([s[3] for s in samples])
         periods = 0.5 * zero_crossings([s[4] for s in samples])
-        if drift > 1.0 or not math.isfinite(drift) or parts["watch"].reason:
+        if swing > 1.0 or not math.isfinite(swing) or parts["watch"].reason:
             break
         if periods >= PERIODS or O.iter >= MAX_STEPS:
             break
     drift = energy_drift([s[3] for s in samples])
+    swing = energy_swing([s[3] for s in samples])
     return {"probe": "timestep", "method": method.value, "value": factor,
-            "stable": bool(drift < DRIFT_LIMIT), "energy_drift": drift,
+            "stable": bool(drift < DRIFT_LIMIT and swing < 1.0), "energy_drift": drift,
+            "energy_swing": swing,
             "steps": O.iter, "periods": periods, "dt_s": O.dt,
             "dt_crit_s": limits["combined"], "limits_s": limits,
             "particles": len(parts["rock"]), "interface_contacts": len(coupling.contacts()["area_m2"]),
@@ -350,7 +369,9 @@ def rows_of(runs: list) -> list:
             largest = max(ok) if ok else math.nan
             first_bad = min((v for v in bad if v > largest), default=math.nan) if ok else (
                 min(bad) if bad else math.nan)
-            drifts = "; ".join(f"{r['value']:g}: {r['energy_drift']:.2g}" for r in rs)
+            drifts = "; ".join(f"{r['value']:g}: {r['energy_drift']:.2g}"
+                               + (f" (swing {r['energy_swing']:.2g})" if "energy_swing" in r else "")
+                               for r in rs)
             r0 = rs[0]
             outcome = (f"stable to {largest:g}" if ok else "unstable at every factor") + (
                 f", unstable at {first_bad:g}" if math.isfinite(first_bad) else

@@ -94,10 +94,19 @@ def _leapfrog_energies(stability, omega_dt, steps=4000):
 
 def test_paired_energy_is_conserved_below_the_critical_step_and_not_above(stability):
     paired, plain = _leapfrog_energies(stability, 1.9)   # omega dt = 1.9 < 2
+    assert stability.energy_swing(paired) < 1e-9
     assert stability.energy_drift(paired) < 1e-9
-    assert stability.energy_drift(plain) > 0.5           # what the pairing avoids
+    assert stability.energy_swing(plain) > 0.5           # what the pairing avoids
     paired, _ = _leapfrog_energies(stability, 2.02, steps=500)  # just above the limit
     assert stability.energy_drift(paired) > 1e6
+
+
+def test_a_swing_with_the_phase_is_not_a_drift(stability):
+    t = np.linspace(0.0, 5.5 * 2 * np.pi, 600)
+    swing = 1.0 - 0.011 * np.sin(t) ** 2         # the bonded element's 1.1% read swing
+    assert stability.energy_swing(swing) > 0.01
+    assert stability.energy_drift(swing) < 0.002
+    assert stability.energy_drift(1.0 + 0.02 * t / t[-1]) == pytest.approx(0.02, rel=1e-6)
 
 
 def test_energy_drift_of_a_non_finite_run_is_infinite(stability):
