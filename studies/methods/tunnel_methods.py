@@ -5,7 +5,9 @@ Method. The tunnel study's basic case (studies/tunnel/support.table, bolted row:
 bolts represented by another method, everything else the same: same saved ground, same
 release, same settling criterion (studies/tunnel/tunnel.py). Compared with the tunnel
 study's own basic case, method (a), and its unsupported case: the maximum inward
-displacement of the wall at the final state, the crown's inward displacement along the
+displacement of the wall at the final state (read from the wall's geometry, as the tunnel
+study reads it: ``tunnel.study.case_wall``; the perimeter particles' own maximum leaves out
+the grains that fell, so it reads small where a crown caved), the crown's inward displacement along the
 release at lambda = 0.9 (where the tunnel study reads its trends: the final states
 scatter by a seed spread of +-0.85 m), and the wall time.
 
@@ -79,9 +81,11 @@ def collect():
     for method, data in found:
         if data is None:
             continue
-        s = data["summary"]
+        w = study.case_wall(data)
         out.append({"method": method, "case": data["name"],
-                    "max_inward_m": s["max_inward_m"],
+                    "max_wall_inward_m": w["max_wall_inward_m"],
+                    "angle_of_max_deg": w["angle_of_max_deg"],
+                    "crown_wall_m": w["crown_wall_m"],
                     "crown_inward_at_lambda_0.9_m": _at(data, 0.9)["crown_inward_m"],
                     "final_settled": data["stages"]["support_and_release"]["final_converged"],
                     "wall_s": data["stages"]["total"]["wall_s"],
