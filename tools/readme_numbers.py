@@ -656,6 +656,22 @@ def table1_deviation() -> str:
     return "\n".join(lines)
 
 
+def methods_tunnel() -> str:
+    """The basic tunnel case by method (results/methods/tunnel.csv)."""
+    t = pd.read_csv(REPO / "results/methods/tunnel.csv")
+    lines = ["| method | final wall max (m), at angle | crown wall (m) | crown at lambda 0.9 (mm) | "
+             "vs unsupported | settled | steps | wall time (min) | revision |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for _, x in t.iterrows():
+        lines.append(f"| {x['method']} | {x['max_wall_inward_m']:.2f} at "
+                     f"{x['angle_of_max_deg']:.0f} deg | {x['crown_wall_m']:.2f} | "
+                     f"{1e3 * x['crown_inward_at_lambda_0.9_m']:.0f} | "
+                     f"{100 * x['crown_0.9_vs_unsupported']:+.1f}% | "
+                     f"{'yes' if x['final_settled'] else 'no'} | {int(x['steps']):,} | "
+                     f"{x['wall_s'] / 60:.1f} | {str(x['git_revision'])[:7]} |")
+    return "\n".join(lines)
+
+
 def methods_stability() -> str:
     """The stability map (results/methods/stability.csv), one row per probe and method."""
     t = pd.read_csv(REPO / "results/methods/stability.csv")
@@ -710,7 +726,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "table1_mechanisms": table1_mechanisms,
           "methods_fits": methods_fits, "methods_pareto": methods_pareto, "bench": bench,
-          "methods_stability": methods_stability, "table1_deviation": table1_deviation,
+          "methods_stability": methods_stability, "methods_tunnel": methods_tunnel, "table1_deviation": table1_deviation,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread}
