@@ -44,7 +44,7 @@ help:
 	@echo "make lab-sensitivity  lab tests' parameter sensitivity (yade-batch tables)"
 	@echo "make table1-mechanisms  pull-out with Table 1's interface, inclusion and dilatancy (issue 13)"
 	@echo "make table1-deviation  where the lab cases depart from Table 1, each with its measured reason (results/lab/table1_deviation.csv)"
-	@echo "make methods      the five bolt methods: back analysis each, pull-out at 3 resolutions x 3 seeds (results/methods/)"
+	@echo "make methods      the five bolt methods: back analysis each, pull-out at 3 resolutions x 3 seeds, stability map, tunnel case, recapture check (results/methods/)"
 	@echo "make methods-recapture-check  the PIM pull-out at d and d/1.5 without surplus force recapture"
 	@echo "make methods-stability  the stability map per method: time step, sliding to 5 d, interface stiffness, density (results/methods/stability.*)"
 	@echo "make methods-tunnel  the basic tunnel case with method (b) beside (a) and no support (results/methods/tunnel.csv)"

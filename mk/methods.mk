@@ -8,7 +8,8 @@ METHOD_RUNS   := $(foreach m,pim $(METHOD_NAMES),$(foreach r,1 1.5 2.25,$(foreac
                  results/methods/pullout_runs/$(m)_r$(r)_s$(s).json)))
 .PHONY: methods methods-fits methods-runs
 
-methods: results/methods/pareto.csv
+methods: results/methods/pareto.csv results/methods/stability.csv results/methods/tunnel.csv \
+         results/methods/recapture_check.csv
 methods-fits: $(METHOD_FITS)
 methods-runs: $(METHOD_RUNS)
 
