@@ -19,6 +19,18 @@ import numpy as np
 import pandas as pd
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from yade_scripts.bolts.methods import BoltMethod  # noqa: E402
+
+METHOD_ORDER = {m.value: k for k, m in enumerate(BoltMethod)}
+"""Rows of the methods tables in the registry's order, (a) to (e)."""
+
+
+def _table(header: str, rows) -> str:
+    """A markdown table: the header's cells (separated by |) and one line per row."""
+    n = header.count("|") + 1
+    return "\n".join([f"| {header} |", "|" + "---|" * n] + [f"| {r} |" for r in rows])
 
 
 def _pct(x) -> str:
@@ -624,9 +636,7 @@ def methods_pareto() -> str:
     lines = ["| method | d / mean diameter | seeds | particles | peak error | displacement error | "
              "pre-peak stiffness error | wall time (min) | ms per step | failure |",
              "|---|---|---|---|---|---|---|---|---|---|"]
-    order = {m: k for k, m in enumerate(("pim", "pim_plain", "jcfpm_smooth_joint",
-                                          "bonded_element", "strengthened_zone"))}
-    t = t.assign(o=t.method.map(order)).sort_values(["o", "refinement", "seed"])
+    t = t.assign(o=t.method.map(METHOD_ORDER)).sort_values(["o", "refinement", "seed"])
     for (m, r), g in t.groupby(["method", "refinement"], sort=False):
         def rng(c):
             v = 100 * g[c]
@@ -642,48 +652,39 @@ def methods_pareto() -> str:
 def table1_deviation() -> str:
     """Where the lab cases depart from Table 1 (results/lab/table1_deviation.csv)."""
     t = pd.read_csv(REPO / "results/lab/table1_deviation.csv")
-    lines = ["| test | parameter | used | Table 1 | ratio | why (measured) |",
-             "|---|---|---|---|---|---|"]
-    for x in t.itertuples():
-        def v(a):
-            try:
-                return f"{float(a):.3g} {x.unit}".replace(" -", "")
-            except ValueError:
-                return str(a)
-        ratio = "-" if pd.isna(x.ratio) else f"{x.ratio:.3g}"
-        lines.append(f"| {x.test} | {x.parameter} | {v(x.used)} | {v(x.table1)} | {ratio} | "
-                     f"{x.why} |")
-    return "\n".join(lines)
+
+    def value(a, unit):
+        try:
+            return f"{float(a):.3g} {unit}".replace(" -", "")
+        except ValueError:  # a flag (True / False)
+            return str(a)
+    return _table("test | parameter | used | Table 1 | ratio | why (measured)", (
+        f"{x.test} | {x.parameter} | {value(x.used, x.unit)} | {value(x.table1, x.unit)} | "
+        f"{'-' if pd.isna(x.ratio) else f'{x.ratio:.3g}'} | {x.why}" for x in t.itertuples()))
 
 
 def methods_tunnel() -> str:
     """The basic tunnel case by method (results/methods/tunnel.csv)."""
     t = pd.read_csv(REPO / "results/methods/tunnel.csv")
-    lines = ["| method | final wall max (m), at angle | crown wall (m) | crown at lambda 0.9 (mm) | "
-             "vs unsupported | settled | steps | wall time (min) | revision |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    for _, x in t.iterrows():
-        lines.append(f"| {x['method']} | {x['max_wall_inward_m']:.2f} at "
-                     f"{x['angle_of_max_deg']:.0f} deg | {x['crown_wall_m']:.2f} | "
-                     f"{1e3 * x['crown_inward_at_lambda_0.9_m']:.0f} | "
-                     f"{100 * x['crown_0.9_vs_unsupported']:+.1f}% | "
-                     f"{'yes' if x['final_settled'] else 'no'} | {int(x['steps']):,} | "
-                     f"{x['wall_s'] / 60:.1f} | {str(x['git_revision'])[:7]} |")
-    return "\n".join(lines)
+    return _table(
+        "method | final wall max (m), at angle | crown wall (m) | crown at lambda 0.9 (mm) | "
+        "vs unsupported | settled | steps | wall time (min) | revision", (
+            f"{x['method']} | {x['max_wall_inward_m']:.2f} at {x['angle_of_max_deg']:.0f} deg | "
+            f"{x['crown_wall_m']:.2f} | {1e3 * x['crown_inward_at_lambda_0.9_m']:.0f} | "
+            f"{100 * x['crown_0.9_vs_unsupported']:+.1f}% | "
+            f"{'yes' if x['final_settled'] else 'no'} | {int(x['steps']):,} | "
+            f"{x['wall_s'] / 60:.1f} | {str(x['git_revision'])[:7]}" for _, x in t.iterrows()))
 
 
 def methods_stability() -> str:
     """The stability map (results/methods/stability.csv), one row per probe and method."""
     t = pd.read_csv(REPO / "results/methods/stability.csv")
-    order = {m: k for k, m in enumerate(("pim", "pim_plain", "jcfpm_smooth_joint",
-                                          "bonded_element", "strengthened_zone"))}
     probes = {p: k for k, p in enumerate(("timestep", "sliding", "interface_stiffness",
                                           "density"))}
-    t = t.assign(o=t.method.map(order), q=t.probe.map(probes)).sort_values(["q", "o", "value"])
-    lines = ["| probe | method | value | outcome | measured |", "|---|---|---|---|---|"]
-    for x in t.itertuples():
-        lines.append(f"| {x.probe} | {x.method} | {x.value:g} | {x.outcome} | {x.note} |")
-    return "\n".join(lines)
+    t = t.assign(o=t.method.map(METHOD_ORDER), q=t.probe.map(probes)).sort_values(
+        ["q", "o", "value"])
+    return _table("probe | method | value | outcome | measured", (
+        f"{x.probe} | {x.method} | {x.value:g} | {x.outcome} | {x.note}" for x in t.itertuples()))
 
 
 def _ms_per_step(x) -> str:
