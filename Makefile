@@ -47,6 +47,7 @@ help:
 	@echo "make methods      the five bolt methods: back analysis each, pull-out at 3 resolutions x 3 seeds, stability map, tunnel case, recapture check (results/methods/)"
 	@echo "make methods-recapture-check  the PIM pull-out at d and d/1.5 without surplus force recapture"
 	@echo "make methods-stability  the stability map per method: time step, sliding to 5 d, interface stiffness, density (results/methods/stability.*)"
+	@echo "make methods-scene-size the pull-out on blocks cut down around the bolt, 5 domains x 3 seeds (results/methods/scene_size*)"
 	@echo "make methods-tunnel  the basic tunnel case with method (b) beside (a) and no support (results/methods/tunnel.csv)"
 	@echo "make clean        remove the build"
 	@echo "FORCE=1 reruns a result even when it is up to date; see README for run times."

@@ -9,7 +9,7 @@ METHOD_RUNS   := $(foreach m,pim $(METHOD_NAMES),$(foreach r,1 1.5 2.25,$(foreac
 .PHONY: methods methods-fits methods-runs
 
 methods: results/methods/pareto.csv results/methods/stability.csv results/methods/tunnel.csv \
-         results/methods/recapture_check.csv
+         results/methods/recapture_check.csv results/methods/scene_size.csv
 methods-fits: $(METHOD_FITS)
 methods-runs: $(METHOD_RUNS)
 
@@ -66,3 +66,15 @@ results/methods/tunnel/pim_plain_bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3_s1.j
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/methods/tunnel_methods.py run pim_plain)
 results/methods/tunnel.csv: results/methods/tunnel/pim_plain_bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3_s1.json
 	$(YADE) -n -j1 -x studies/methods/tunnel_methods.py collect
+
+# Model no more than a scene needs (issue 12, item 4, pull-out part): the fitted pull-out on
+# blocks cut down around the bolt, 5 domains x seeds 1-3.
+.PHONY: methods-scene-size
+SCENE_STUDY := studies/methods/scene_size.py
+SCENE_RUNS  := $(foreach d,full w600 h350 w600_h350 w540_h300,$(foreach s,1 2 3,\
+               results/methods/scene_size/$(d)_s$(s).json))
+methods-scene-size: results/methods/scene_size.csv
+results/methods/scene_size/%.json: $(SCENE_STUDY) $(METHODS_STUDY) $(LAB_DATA) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x $(SCENE_STUDY) run-name $*)
+results/methods/scene_size.csv: $(SCENE_RUNS)
+	$(YADE) -n -j1 -x $(SCENE_STUDY) collect

@@ -147,3 +147,44 @@ def test_every_changed_table1_field_is_a_deviation_row(deviation):
     rows = deviation.deviations(case, itf, body)
     assert rows == [("interface.cohesion_Pa", "Pa", 1e5, 0.0), ("bolt_density_scale", "-", 4.0, 1.0)]
     assert deviation.deviations(PullOutTest(interface=itf, body=body), itf, body) == []
+
+
+@pytest.fixture(scope="module")
+def scene_size():
+    return _load("studies/methods/scene_size.py")
+
+
+def _scene_runs(peaks):
+    import pandas as pd
+    rows = []
+    for domain, values in peaks.items():
+        for seed, (peak, particles) in enumerate(values, start=1):
+            rows.append({"domain": domain, "width_m": 0.8, "height_m": 0.5, "seed": seed,
+                         "particles": particles, "peak_kN_per_m": peak,
+                         "disp_at_peak_mm": peak / 34.5,
+                         "prepeak_stiffness_kN_per_m_per_mm": 30.0, "failure_mode": "bond",
+                         "wall_s": particles / 50.0})
+    return pd.DataFrame(rows)
+
+
+def test_scene_size_holds_within_3_percent_of_the_full_mean(scene_size):
+    # w600's mean is 2% below the full block's, h350's 5% below: only w600 holds, and it is
+    # the smallest that does although h350 has fewer particles.
+    runs = _scene_runs({"full": [(137.0, 5600), (139.0, 5610), (138.0, 5620)],
+                        "w600": [(134.0, 4200), (136.0, 4210), (135.72, 4190)],
+                        "h350": [(131.1, 3900), (131.1, 3910), (131.1, 3890)]})
+    s = scene_size.domain_summary(runs).set_index("domain")
+    assert s.loc["w600", "peak_change"] == pytest.approx(-0.0199, abs=2e-4)
+    assert s.loc["w600", "holds"] and not s.loc["h350", "holds"]
+    assert s.loc["full", "peak_kN_per_m_se"] == pytest.approx(1.0 / math.sqrt(3))
+    assert s.loc["w600", "particles_over_full"] == pytest.approx(4200 / 5610)
+    assert scene_size.smallest_that_holds(s.reset_index()).domain == "w600"
+
+
+def test_scene_size_needs_the_full_block_and_a_known_domain(scene_size):
+    with pytest.raises(ValueError, match="full block"):
+        scene_size.domain_summary(_scene_runs({"w600": [(134.0, 4200)]}))
+    with pytest.raises(ValueError, match="domain must be one of"):
+        scene_size.domain_case("w100", 1)
+    with pytest.raises(ValueError, match="seed"):
+        scene_size.domain_case("full", 0)
