@@ -46,6 +46,16 @@ $(T1_DIR)/summary.csv: studies/lab/table1_mechanisms.py $(LAB_DATA) $(PKG_SOURCE
 	$(YADE) -n -j1 -x studies/lab/table1_mechanisms.py --psi 0,10,1
 	$(YADE) -n -j1 -x studies/lab/table1_mechanisms.py --psi 0 --confining-MPa 1,2,4
 
+# Direct shear with Table 1's bolt bonds breaking on force, or on force and moment as
+# PFC's parallel bonds, and the fitted case on the parallel-bond rule (issue 13 item 3).
+TS_DIR := results/shear/table1_mechanisms
+.PHONY: table1-shear
+table1-shear: $(TS_DIR)/summary.csv
+$(TS_DIR)/%.json: studies/lab/table1_shear.py $(LAB_DATA) data/fitted/shear.json | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/table1_shear.py run $*)
+$(TS_DIR)/summary.csv: $(foreach c,table1_force table1_moment fitted_moment,$(TS_DIR)/$(c).json)
+	$(YADE) -n -j1 -x studies/lab/table1_shear.py collect
+
 # Where the lab cases depart from Table 1, with the measured reason for each (issue 13
 # item 5); reads stored results only (no YADE).
 .PHONY: table1-deviation

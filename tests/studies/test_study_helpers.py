@@ -188,3 +188,19 @@ def test_scene_size_needs_the_full_block_and_a_known_domain(scene_size):
         scene_size.domain_case("w100", 1)
     with pytest.raises(ValueError, match="seed"):
         scene_size.domain_case("full", 0)
+
+
+@pytest.fixture(scope="module")
+def table1_shear():
+    return _load("studies/lab/table1_shear.py")
+
+
+def test_table1_shear_reads_the_curve_at_a_displacement_and_its_work(table1_shear):
+    d = np.array([0.0, 10.0, 20.0])
+    p = np.array([0.0, 40.0, 20.0])
+    assert table1_shear.load_at(d, p, 15.0) == pytest.approx(30.0)
+    assert math.isnan(table1_shear.load_at(d, p, 25.0))
+    # trapezoids: 0.5 * 40 kN/m * 10 mm + 0.5 * (40 + 20) kN/m * 10 mm = 500 J/m
+    assert table1_shear.work_J_per_m(d, p) == pytest.approx(500.0)
+    with pytest.raises(ValueError, match="case must be one of"):
+        table1_shear.shear_case("table2")
