@@ -687,6 +687,48 @@ def methods_stability() -> str:
         f"{x.probe} | {x.method} | {x.value:g} | {x.outcome} | {x.note}" for x in t.itertuples()))
 
 
+def methods_scene_size() -> str:
+    """The pull-out on reduced blocks (results/methods/scene_size_summary.csv), one row per
+    block: means over the seeds +- standard error, changes against the full block."""
+    t = pd.read_csv(REPO / "results/methods/scene_size_summary.csv")
+    return _table(
+        "block (mm) | seeds | particles (of full) | peak (kN/m) | vs full | displacement at "
+        "peak (mm) | vs full | pre-peak stiffness vs full | failure | wall time (of full) | "
+        "within 3%", (
+            f"{1e3 * x.width_m:.0f} x {1e3 * x.height_m:.0f} | {x.seeds} | "
+            f"{x.particles:,.0f} ({x.particles_over_full:.2f}) | "
+            f"{x.peak_kN_per_m:.1f} +- {x.peak_kN_per_m_se:.1f} | {_pct(x.peak_change)} | "
+            f"{x.disp_at_peak_mm:.2f} +- {x.disp_at_peak_mm_se:.2f} | "
+            f"{_pct(x.disp_at_peak_change)} | {_pct(x.prepeak_stiffness_change)} | "
+            f"{x.failure_modes} | {x.wall_over_full:.2f} | {'yes' if x.holds else 'no'}"
+            for x in t.itertuples()))
+
+
+def table1_shear() -> str:
+    """Direct shear with Table 1's bolt bonds (results/shear/table1_mechanisms/summary.csv)."""
+    t = pd.read_csv(REPO / "results/shear/table1_mechanisms/summary.csv")
+
+    def first_break(x):
+        if not isinstance(x.first_break_mode, str) or not x.first_break_mode:
+            return "none"
+        return (f"{x.first_break_mode} at {x.first_break_at_mm:.1f} mm, "
+                f"{x.first_break_height_over_plane_mm:+.1f} mm from the plane")
+
+    def end_use(x):
+        if pd.isna(x.end_max_sigma_over_strength):
+            return "-"
+        return (f"{x.end_max_sigma_over_strength:.2g} / {x.end_max_tau_over_strength:.2g}")
+    return _table(
+        "case | peak (kN/m) | at (mm) | load at 15 mm (kN/m) | end (mm) | work to end (J/m) | "
+        "failure | first bolt break | intact bonds at the end: sigma / sigma_c, tau / tau_c "
+        "| cracks (near the bolt at the plane) | revision", (
+            f"{x.case} | {x.peak_kN_per_m:.1f} | {x.disp_at_peak_mm:.1f} | "
+            f"{x.load_at_15mm_kN_per_m:.1f} | {x.end_displacement_mm:.1f} | "
+            f"{x.work_to_end_J_per_m:.0f} | {x.failure_mode} | {first_break(x)} | "
+            f"{end_use(x)} | {x.cracks} ({x.cracks_near_bolt_at_plane}) | {x.revision[:7]}"
+            for x in t.itertuples()))
+
+
 def _ms_per_step(x) -> str:
     """'median (min-max)' in ms of a benchmark row."""
     return (f"{1e3 * x.median_seconds_per_step:.2f} ({1e3 * x.min_seconds_per_step:.2f}"
@@ -727,7 +769,9 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "table1_mechanisms": table1_mechanisms,
           "methods_fits": methods_fits, "methods_pareto": methods_pareto, "bench": bench,
-          "methods_stability": methods_stability, "methods_tunnel": methods_tunnel, "table1_deviation": table1_deviation,
+          "methods_stability": methods_stability, "methods_tunnel": methods_tunnel,
+          "methods_scene_size": methods_scene_size, "table1_shear": table1_shear,
+          "table1_deviation": table1_deviation,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread}
