@@ -82,7 +82,10 @@ def bolt_record(case, result) -> dict:
     best = (-1.0, -1.0, None)
     for bolt in breakage.bolts:
         for a, b in zip(bolt.ball_ids[:-1], bolt.ball_ids[1:]):
-            inter = O.interactions[a, b]
+            try:
+                inter = O.interactions[a, b]
+            except IndexError:   # a broken bond whose balls parted: no interaction left
+                continue
             if inter is None or not inter.isReal or inter.phys.cohesionBroken:
                 continue
             sigma, tau = breakage.stresses(inter, bolt.radius_m)
