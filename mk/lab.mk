@@ -62,5 +62,6 @@ $(TS_DIR)/summary.csv: $(foreach c,table1_force table1_moment fitted_moment,$(TS
 table1-deviation: results/lab/table1_deviation.csv
 results/lab/table1_deviation.csv: studies/lab/table1_deviation.py data/fitted/pullout.json \
         data/fitted/shear.json results/pullout/summary.csv results/pullout/quasi_static_checks.csv \
-        results/shear/sensitivity.csv results/pullout/table1_mechanisms/summary.csv
+        results/shear/sensitivity.csv results/pullout/table1_mechanisms/summary.csv \
+        results/shear/table1_mechanisms/summary.csv
 	$(PY) studies/lab/table1_deviation.py

@@ -14,7 +14,9 @@ The reasons are read from stored results, so a changed result changes the senten
     (results/pullout/quasi_static_checks.csv);
   * direct shear bond shear strength and interface normal stiffness: the sensitivity runs
     at half and twice the fitted values (results/shear/sensitivity.csv), and the force a
-    Table 1 bond carries before it breaks (CohFrict bonds break on force: bolts/body.py).
+    Table 1 bond carries before it breaks, and the direct shear with Table 1's strengths
+    and the fitted one on bonds that break on force and moment
+    (results/shear/table1_mechanisms/summary.csv, studies/lab/table1_shear.py).
 A field with no stored reason gets "no measured reason stored", so a new deviation cannot
 pass unexplained.
 
@@ -69,6 +71,31 @@ def deviations(case, table1_interface, table1_body) -> list:
 def _csv(relative):
     path = REPO / relative
     return pd.read_csv(path) if path.exists() else None
+
+
+def _parallel_bond_runs() -> str:
+    """What the Table 1 shear runs (studies/lab/table1_shear.py) measured with the bolt's
+    bonds breaking as parallel bonds, on force and moment; "" when they are not stored."""
+    t = _csv("results/shear/table1_mechanisms/summary.csv")
+    if t is None or not {"table1_moment", "fitted_moment"} <= set(t.case):
+        return "; not run at Table 1's value with bonds that break on moment"
+    a = t[t.case == "table1_moment"].iloc[0]
+    f = t[t.case == "fitted_moment"].iloc[0]
+    if isinstance(a.first_break_mode, str) and a.first_break_mode:
+        table1 = (f"with Table 1's strengths and bonds that break on force and moment (PFC's "
+                  f"parallel bond) the bolt breaks ({a.first_break_mode}) at "
+                  f"{a.first_break_at_mm:.1f} mm, peak {a.peak_kN_per_m:.1f} kN/m")
+    else:
+        table1 = (f"with Table 1's strengths and bonds that break on force and moment (PFC's "
+                  f"parallel bond) no bolt bond breaks by {a.end_displacement_mm:.0f} mm: "
+                  f"peak {a.peak_kN_per_m:.1f} kN/m at {a.disp_at_peak_mm:.1f} mm, and the most "
+                  f"loaded bond at the end is at {a.end_max_tau_over_strength:.2g} of tau_c and "
+                  f"{a.end_max_sigma_over_strength:.2g} of sigma_c")
+    fitted = (f"; the fitted strength on the same rule breaks the bolt in "
+              f"{f.first_break_mode or 'no mode'} at {f.first_break_at_mm:.1f} mm "
+              f"({f.peak_kN_per_m:.1f} kN/m; bending at {f.first_break_sigma_over_strength:.2g}"
+              f" of sigma_c), so bending never governs at Table 1's sigma_c")
+    return "; " + table1 + fitted
 
 
 def reasons(test: str, case) -> dict:
@@ -132,9 +159,8 @@ def reasons(test: str, case) -> dict:
                 width = 2.0 * 0.5 * case.bolt_diameter_m
                 text += (f"; a Table 1 bond carries {paper * width / 1e3:,.0f} kN per m of "
                          f"thickness in shear before it breaks (strength x 2R), "
-                         f"{paper * width / 1e3 / peak_kN:,.0f} times the lab's peak, because "
-                         f"CohFrict bonds break on force, not on bending moment (not run at "
-                         f"Table 1's value)")
+                         f"{paper * width / 1e3 / peak_kN:,.0f} times the lab's peak")
+                text += _parallel_bond_runs()
             why[field] = text
     return why
 
