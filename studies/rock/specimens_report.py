@@ -7,7 +7,12 @@ The packing procedure is ``yade_scripts/rock/specimen.py`` (target area fraction
 Output: results/calibration/specimens.csv (write-then-rename) and specimens.json
 (provenance).
 
-Run: python3 studies/rock/specimens_report.py [--skip-fine]   (--skip-fine skips the 1 m case)
+Run: python3 studies/rock/specimens_report.py [--fine]
+The 1 m tunnel domain (about 44,000 particles) is tried only with --fine: on 2026-12-15 its
+packing did not come to rest within the generator's 200,000 iterations (mean overlap
+0.00066 of the mean radius at the cap, after 85 min; the generator raises
+PackingNotConverged), as the pull-out block at d/2.25 (about 28,500 particles) did not
+either; so the report lists the specimens that pack.
 """
 import os
 import sys
@@ -32,10 +37,10 @@ SPECIMENS = [
 ]
 
 
-def main(skip_fine):
+def main(fine):
     rows = []
     for name, w, h, d, seed, paper in SPECIMENS:
-        if skip_fine and name == "tunnel_domain_1m":
+        if not fine and name == "tunnel_domain_1m":
             continue
         spec = SpecimenSpec(w, h, d, 1.66, seed=seed)
         t0 = time.time()
@@ -53,4 +58,4 @@ def main(skip_fine):
     write_json(OUT_DIR / "specimens.json", dict(provenance({"specimens": SPECIMENS}), rows=rows))
 
 
-main("--skip-fine" in sys.argv)
+main("--fine" in sys.argv)
