@@ -8,7 +8,8 @@ Output: results/calibration/specimens.csv (write-then-rename) and specimens.json
 (provenance).
 
 Run: python3 studies/rock/specimens_report.py [--fine]
-The 1 m tunnel domain (about 44,000 particles) is tried only with --fine: on 2026-12-15 its
+The 1 m tunnel domain (about 40,000 particles: 40,073 by packing generator 2, which
+stopped at its iteration cap) is tried only with --fine: on 2026-12-15 its
 packing did not come to rest within the generator's 200,000 iterations (mean overlap
 0.00066 of the mean radius at the cap, after 85 min; the generator raises
 PackingNotConverged), as the pull-out block at d/2.25 (about 28,500 particles) did not
