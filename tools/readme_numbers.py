@@ -364,6 +364,50 @@ def tunnel_effects() -> str:
     return "\n".join(lines)
 
 
+def tunnel_seeds() -> str:
+    """Every bolted case run at more than one seed, seed by seed: the crown at lambda 0.9
+    against the unsupported case of the same overburden and seed, and the crown's wall
+    at the final state (wall.csv); then the seed spread (std / mean) of the basic and
+    unsupported cases at lambda 0.9."""
+    s = _summary_with_wall().drop_duplicates("case")
+    s = s[~s.case.str.contains("_cyc|_rel|_mass|_cap|_d1_")]
+    none = {(r.overburden_m, r.seed): _case(r.case)
+            for r in s[s.support == "none"].itertuples()}
+    bolts = s[s.support == "bolts"].assign(key=lambda t: t.case.str.replace(r"_s\d+$", "",
+                                                                            regex=True))
+    seeds = (1, 2, 3)
+    rows = []
+    for key, g in bolts.groupby("key"):
+        if g.seed.nunique() < 2:
+            continue
+        cells = []
+        for seed in seeds:
+            r = g[g.seed == seed]
+            if r.empty:
+                cells.append("-")
+                continue
+            r = r.iloc[0]
+            crown = _release_at(_case(r.case), 0.9)["crown_inward_m"]
+            ref = none.get((r.overburden_m, seed))
+            vs = ("no unsupported case" if ref is None else
+                  _pct(crown / _release_at(ref, 0.9)["crown_inward_m"] - 1.0))
+            cells.append(f"{1e3 * crown:.0f} mm ({vs}); {r.crown_wall_m:.1f} m")
+        rows.append(f"{key} | " + " | ".join(cells))
+    table = _table("bolted case | " + " | ".join(
+        f"seed {k}: crown at 0.9 (vs unsupported); final crown wall" for k in seeds), rows)
+    spread = []
+    for name, prefix in (("basic bolts", "bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3"),
+                         ("unsupported", "none_ob86_lam0.3")):
+        runs = [_case(f"{prefix}_s{k}") for k in seeds]
+        for key in ("crown_inward_m", "mean_inward_m"):
+            v = np.array([_release_at(d, 0.9)[key] for d in runs])
+            spread.append(f"{name}, 86 m | {key.split('_')[0]} | "
+                          f"{' / '.join(f'{1e3 * x:.0f}' for x in v)} | "
+                          f"{v.std(ddof=1) / v.mean():.2f}")
+    return table + "\n\n" + _table("case | at lambda 0.9 | seeds 1 / 2 / 3 (mm) | std / mean",
+                                     spread)
+
+
 def _basic_seed1(s):
     return s[(s.study == "support") & (s.support == "bolts") & (s.seed == 1)].iloc[0]
 
@@ -765,7 +809,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
-          "tunnel_kirsch": tunnel_kirsch, "grc_seeds": grc_seeds, "grc_brittle": grc_brittle,
+          "tunnel_kirsch": tunnel_kirsch, "tunnel_seeds": tunnel_seeds, "grc_seeds": grc_seeds, "grc_brittle": grc_brittle,
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "table1_mechanisms": table1_mechanisms,
           "methods_fits": methods_fits, "methods_pareto": methods_pareto, "bench": bench,
