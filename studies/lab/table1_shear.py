@@ -79,7 +79,7 @@ def bolt_record(case, result) -> dict:
             "tau_over_strength": tau / tc, "height_over_plane_mm": (y - plane) * 1e3,
             "box_displacement_mm": float(curve["displacement_m"][min(k, len(curve["iter"]) - 1)])
             * 1e3})
-    best = (-1.0, -1.0, None)
+    intact = []   # (sigma / sigma_c, tau / tau_c, height over the plane mm) of each intact bond
     for bolt in breakage.bolts:
         for a, b in zip(bolt.ball_ids[:-1], bolt.ball_ids[1:]):
             try:
@@ -90,11 +90,12 @@ def bolt_record(case, result) -> dict:
                 continue
             sigma, tau = breakage.stresses(inter, bolt.radius_m)
             y = 0.5 * (O.bodies[a].state.pos[1] + O.bodies[b].state.pos[1])
-            if sigma / sc > best[0]:
-                best = (sigma / sc, best[1], (y - plane) * 1e3)
-            best = (best[0], max(best[1], tau / tc), best[2])
-    out.update(end_max_sigma_over_strength=best[0], end_max_tau_over_strength=best[1],
-               end_max_sigma_height_mm=best[2])
+            intact.append((sigma / sc, tau / tc, (y - plane) * 1e3))
+    if intact:
+        most_bent = max(intact)
+        out.update(end_max_sigma_over_strength=most_bent[0],
+                   end_max_sigma_height_mm=most_bent[2],
+                   end_max_tau_over_strength=max(u[1] for u in intact))
     return out
 
 
