@@ -188,8 +188,9 @@ def lab() -> str:
     revision each base run came from."""
     import json
     fitted = pd.read_csv(REPO / "results/lab/fitted_parameters.csv")
-    lines = ["| test | lab | fitted base case | fitted values (Table 1) | quasi-static checks | revision |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| test | lab | fitted base case | seeds 1-3: mean +- sd (range) | fitted values (Table 1) "
+             "| quasi-static checks | revision |",
+             "|---|---|---|---|---|---|---|"]
     for test, label in LAB_TESTS:
         s = pd.read_csv(REPO / f"results/{test}/summary.csv").set_index("case")
         base = s.loc["base"]
@@ -202,21 +203,30 @@ def lab() -> str:
                            for r in q.itertuples())
         rev = json.loads((REPO / f"results/{test}/runs/base.json").read_text())
         rev = rev.get("provenance", rev).get("git_revision", "?")
+        seeds = s.loc[[c for c in ("base", "base_s2", "base_s3") if c in s.index]]
+        if len(seeds) > 1:
+            sd = seeds.peak_kN_per_m.std(ddof=1)
+            spread = (f"{seeds.peak_kN_per_m.mean():.1f} +- {sd:.1f} kN/m "
+                      f"({seeds.peak_kN_per_m.min():.1f}-{seeds.peak_kN_per_m.max():.1f}) at "
+                      f"{seeds.disp_at_peak_mm.mean():.2f} mm; "
+                      f"{_pct(seeds.peak_kN_per_m.mean() / peak - 1)} of the lab")
+        else:
+            spread = "seeds 2-3 not run"
         lines.append(f"| {label}, {int(base.particles):,} particles | {peak:g} kN at {disp:g} mm | "
-                     f"{base.peak_kN:.1f} kN at {base.disp_at_peak_mm:.2f} mm, "
-                     f"{base.failure_mode} | {values} | {checks} | {str(rev)[:12]} |")
+                     f"{base.peak_kN_per_m:.1f} kN/m at {base.disp_at_peak_mm:.2f} mm, "
+                     f"{base.failure_mode} | {spread} | {values} | {checks} | {str(rev)[:12]} |")
     return "\n".join(lines)
 
 
 def lab_sensitivity() -> str:
     """Each sensitivity run (results/<test>/sensitivity.csv) against its base case."""
-    lines = ["| test | parameter | value | peak (kN) | peak vs base | displacement at peak (mm) | failure |",
+    lines = ["| test | parameter | value | peak (kN/m) | peak vs base | displacement at peak (mm) | failure |",
              "|---|---|---|---|---|---|---|"]
     for test, label in LAB_TESTS:
         base = pd.read_csv(REPO / f"results/{test}/summary.csv").set_index("case").loc["base"]
         for r in pd.read_csv(REPO / f"results/{test}/sensitivity.csv").itertuples():
-            lines.append(f"| {label} | {r.parameter} | {r.value:.4g} {r.unit} | {r.peak_kN:.1f} | "
-                         f"{_pct(r.peak_kN / base.peak_kN - 1)} | {r.disp_at_peak_mm:.2f} | "
+            lines.append(f"| {label} | {r.parameter} | {r.value:.4g} {r.unit} | {r.peak_kN_per_m:.1f} | "
+                         f"{_pct(r.peak_kN_per_m / base.peak_kN_per_m - 1)} | {r.disp_at_peak_mm:.2f} | "
                          f"{r.failure_mode} |")
     return "\n".join(lines)
 

@@ -22,6 +22,8 @@ def reason_for(path):
     import json
     import tempfile
     path = Path(path)
+    if path.exists() and path.suffix != ".json":
+        raise SystemExit(f"{path}: not a result file (a result's provenance is a .json file)")
     data = json.loads(path.read_text()) if path.exists() else None
     if not (isinstance(data, dict) and "runs" in data and "git_revision" not in data
             and "provenance" not in data):

@@ -5,7 +5,9 @@ Method. For each test two micro-parameters (yade_scripts/lab_study.FITTED_PARAME
 are fitted to the peak load and the displacement at peak of the lab test
 (data/paper/lab_targets.csv; pull-out 138 kN at 4 mm, direct shear 40 kN at 15 mm, per
 metre of thickness as the paper's PFC2D curves), by the quasi-Newton search of
-yade_scripts/lab/back_analysis.py, on the full-size scene of each study. Acceptance: the
+yade_scripts/lab/back_analysis.py, on the full-size scene of each study, each run the mean
+over packing seeds 1-3 (``lab_study.FIT_SEEDS``: one packing's fit does not hold on the
+next, issue 13 item 6), whose spread the fitted file records. Acceptance: the
 issue's bounds (peak within 10%, displacement within 25%); the search aims at half of
 them so the fitted case keeps a margin. A refit (after a change of the concrete or the
 scene) starts from the stored fit, a first fit from the physics estimate.
@@ -13,7 +15,7 @@ scene) starts from the stored fit, a first fit from the physics estimate.
 Outputs
   data/fitted/<test>.json               fitted values (loaded by every lab study)
   results/<test>/back_analysis.csv      every run of the search
-  results/<test>/back_analysis_runs/    each run's curve and summary
+  results/<test>/back_analysis_runs/    each run's curve and summary, per seed (run<k>_s<seed>)
   results/lab/fitted_parameters.csv     fitted values beside Table 1
 
 Run: yade-double -n -j1 -x studies/lab/back_analysis.py [pullout] [shear]
@@ -64,26 +66,42 @@ def fit(test: str) -> dict:
     targets = (Target("peak_kN", peak_kN, AIM * ACCEPT["peak_kN"]),
                Target("disp_at_peak_mm", disp_mm, AIM * ACCEPT["disp_at_peak_mm"]))
 
-    log = []
+    log, by_seed = [], []
 
     def run(params):
-        case = lab_study.base_case(test, fitted=params)
-        result = lab_study.run(case)
-        print(f"[{test}] {params} -> {result.summary()}", flush=True)
-        lab_study.save_run(REPO / "results" / test / "back_analysis_runs", f"run{len(log)}",
-                           case, result)
-        return lab_study.measured(result)
+        """The mean (peak kN/m, disp mm) over the fit's packing seeds."""
+        measures = {}
+        for seed in lab_study.FIT_SEEDS:
+            case = lab_study.with_packing_seed(lab_study.base_case(test, fitted=params), seed)
+            result = lab_study.run(case)
+            print(f"[{test}] seed {seed} {params} -> {result.summary()}", flush=True)
+            lab_study.save_run(REPO / "results" / test / "back_analysis_runs",
+                               f"run{len(log)}_s{seed}", case, result)
+            measures[seed] = lab_study.measured(result)
+        by_seed.append(measures)
+        spread = lab_study.seed_spread(list(measures.values()))
+        return spread["peak_kN_per_m_mean"], spread["disp_at_peak_mm_mean"]
 
     start, started_from = start_point(test)
     params, outputs, converged = broyden_fit(run, start, targets,
                                              JACOBIAN_GUESS[test], max_runs=6, log=log)
     errors = {"peak_kN": outputs[0] / peak_kN - 1, "disp_at_peak_mm": outputs[1] / disp_mm - 1}
     accepted = all(abs(errors[k]) <= ACCEPT[k] for k in ACCEPT)
+    for row, measures in zip(log, by_seed):  # each run's seeds beside its mean
+        for seed, (p, d) in measures.items():
+            row[f"peak_kN_per_m_s{seed}"], row[f"disp_at_peak_mm_s{seed}"] = p, d
+    # The seeds of the run whose parameters were returned (the best run, not the last).
+    fitted_run = next(m for r, m in zip(log, by_seed)
+                      if all(r[n] == v for n, v in params.items()))
     out = REPO / "results" / test
     write_csv(out / "back_analysis.csv", pd.DataFrame(log))
     write_json(lab_study.fitted_path(test), {
         "test": test, "fitted": params,
         "achieved": {"peak_kN_per_m": outputs[0], "disp_at_peak_mm": outputs[1]},
+        "seeds": list(lab_study.FIT_SEEDS),
+        "achieved_by_seed": {str(k): {"peak_kN_per_m": p, "disp_at_peak_mm": d}
+                             for k, (p, d) in fitted_run.items()},
+        "seed_spread": lab_study.seed_spread(list(fitted_run.values())),
         "targets": {"peak_kN_per_m": peak_kN, "disp_at_peak_mm": disp_mm},
         "rel_errors": errors, "accepted_within": ACCEPT, "accepted": accepted,
         "converged_within_aim": converged, "runs": len(log), "started_from": started_from,

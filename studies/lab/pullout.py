@@ -11,8 +11,12 @@ studies/lab/back_analysis.py). Table 1 values map to the slab as bolt.py states.
 Quasi-static checks: the base case repeated at half the pull velocity and at half the bolt's
 mass scaling; each must change the peak by less than 3% (quasi_static_checks.csv).
 
+Seeds: the fit is to the mean of packing seeds 1-3 (studies/lab/back_analysis.py), so the
+base case (seed 1, the figures' run) is repeated on seeds 2 and 3 (runs/base_s2, base_s3;
+summary.csv), and their spread is reported beside the lab target.
+
 Outputs (results/pullout/)
-  summary.csv               case, peak_kN, disp_at_peak_mm, failure_mode, particles, steps,
+  summary.csv               case, peak_kN_per_m, disp_at_peak_mm, failure_mode, particles, steps,
                             wall_s (loads per metre of thickness, as the paper's curves)
   runs/base.csv, .json      force-displacement curve, summary and provenance
   curve.png                 load-displacement against the lab peak
@@ -21,7 +25,7 @@ Outputs (results/pullout/)
                             against distance from the bolt (slip concentrates on the bolt)
   quasi_static_checks.csv
 
-Run: yade-double -n -j1 -x studies/lab/pullout.py [--no-checks | --figures]
+Run: yade-double -n -j1 -x studies/lab/pullout.py [--no-checks] [--no-seeds] | --figures
 """
 import os
 import sys
@@ -35,6 +39,7 @@ from yade_scripts.lab import report as lab_report  # noqa: E402
 
 from yade_scripts.lab import cases as lab_study  # noqa: E402
 from yade_scripts.analysis.cracks import plot_crack_map  # noqa: E402
+from yade_scripts.lab.pullout import held_boundaries  # noqa: E402
 from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E402
 
 TEST = "pullout"
@@ -51,6 +56,8 @@ def main(argv):
     lab_study.save_run(OUT / "runs", "base", case, base,
                        {"parameters_by_name": lab_report.base_parameter_values(case)})
     rows = [lab_study.summary_row("base", base)]
+    if "--no-seeds" not in argv:  # the fit is to the mean of seeds 1-3; their spread
+        rows += lab_study.run_other_seeds(case, OUT / "runs")
     write_tables(case, base)
     figures(case)
     if "--no-checks" not in argv:
@@ -96,23 +103,24 @@ def figures(case):
     import matplotlib.pyplot as plt
     summary, (disp, load) = lab_study.read_run(OUT / "runs", "base")
     s = summary["summary"]
+    cr = pd.read_csv(OUT / "cracks.csv")
     fig, ax = plt.subplots(figsize=(5.5, 4))
     lab_report.plot_curves(ax, [("DEM (PIM)", disp, load)], target=lab_study.lab_targets(TEST),
                            title=f"pull-out: {s['particles']} particles, "
-                                 f"{s['failure_mode']} failure")
+                                 f"{s['failure_mode']} failure, {len(cr)} cracked bonds")
     fig.tight_layout()
     save_figure(fig, OUT / "curve.png")
     plt.close(fig)
 
     x = 0.5 * case.width_m
-    cr = pd.read_csv(OUT / "cracks.csv")
+    w, h = case.width_m, case.height_m
     fig, ax = plt.subplots(figsize=(7, 4.6))
     plot_crack_map(ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
                         "kind": cr.kind.to_numpy(dtype=object)},
-                   bolts=[((x, case.height_m - case.embedment_m),
-                           (x, case.height_m + case.head_length_m))],
+                   bolts=[((x, h - case.embedment_m), (x, h + case.head_length_m))],
+                   outline=(w, h), supports=held_boundaries(case),
                    title=f"pull-out cracks at the end of the run ({len(cr)} cracked bonds)")
-    ax.set(xlim=(0, case.width_m * 1e3), ylim=(0, (case.height_m + case.head_length_m) * 1e3))
+    ax.set(xlim=(-10, w * 1e3 + 10), ylim=(-10, (h + case.head_length_m) * 1e3 + 10))
     fig.tight_layout()
     save_figure(fig, OUT / "cracks.png")
     plt.close(fig)
@@ -120,12 +128,16 @@ def figures(case):
     slip = pd.read_csv(OUT / "slip.csv")
     prof = pd.read_csv(OUT / "rock_displacement_profile.csv")
     fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.8))
+    # The slip is nearly uniform (the bolt is stiff), so it is drawn about its mean in
+    # micrometres, with the mean in the label, rather than on an offset axis.
+    mean_slip_mm = float(slip.slip_mm.mean())
     for side, marker in ((1, "o"), (-1, "x")):
         sub = slip[slip.side == side]
-        a.plot(sub.slip_mm, sub.depth_mm, marker, ms=4,
+        a.plot((sub.slip_mm - mean_slip_mm) * 1e3, sub.depth_mm, marker, ms=4,
                label=f"face {'+x' if side > 0 else '-x'}")
     a.invert_yaxis()
-    a.set(xlabel="slip of bolt over rock (mm)", ylabel="depth below top face (mm)",
+    a.set(xlabel=f"slip of bolt over rock - mean slip {mean_slip_mm:.3f} mm (um)",
+          ylabel="depth below top face (mm)",
           title="interface slip along the bolt (end of run)")
     a.legend(fontsize=7)
     ratio = np.abs(prof.rock_uy_mm) / prof.bolt_uy_mm

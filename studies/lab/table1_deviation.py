@@ -151,7 +151,7 @@ def reasons(test: str, case) -> dict:
             used = getattr(case.body if field.startswith("body") else case.interface,
                            field.split(".")[1])
             pts = "; ".join(f"x{v / used:.2g}: {p:.1f} kN/m at {d:.1f} mm"
-                            for v, p, d in zip(s.value, s.peak_kN, s.disp_at_peak_mm))
+                            for v, p, d in zip(s.value, s.peak_kN_per_m, s.disp_at_peak_mm))
             text = (f"fitted to the lab's {peak_kN:g} kN (per m of thickness) at {disp_mm:g} mm; "
                     f"around the fit the {what} follows it ({pts})")
             if name == "bond_shear_strength_Pa":

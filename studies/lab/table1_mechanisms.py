@@ -34,6 +34,7 @@ from yade_scripts.analysis.cracks import plot_crack_map  # noqa: E402
 from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E402
 from yade_scripts.common.provenance import REPO  # noqa: E402
 from yade_scripts.lab import cases  # noqa: E402
+from yade_scripts.lab.pullout import held_boundaries  # noqa: E402
 
 OUT = REPO / "results" / "pullout" / "table1_mechanisms"
 
@@ -99,9 +100,11 @@ def figures(rows):
                             "kind": cr.kind.to_numpy(dtype=object)},
                        bolts=[((x, case.height_m - case.embedment_m),
                                (x, case.height_m + case.head_length_m))],
+                       outline=(case.width_m, case.height_m),
+                       supports=held_boundaries(case),
                        title=f"{worst['case']}: {len(cr)} cracked bonds at the end")
-        ax.set(xlim=(0, case.width_m * 1e3),
-               ylim=(0, (case.height_m + case.head_length_m) * 1e3))
+        ax.set(xlim=(-10, case.width_m * 1e3 + 10),
+               ylim=(-10, (case.height_m + case.head_length_m) * 1e3 + 10))
         fig.tight_layout()
         save_figure(fig, OUT / "cracks.png")
         plt.close(fig)

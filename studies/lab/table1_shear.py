@@ -41,6 +41,7 @@ from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E40
 from yade_scripts.common.provenance import REPO  # noqa: E402
 from yade_scripts.common.runners import registry  # noqa: E402
 from yade_scripts.lab import cases  # noqa: E402
+from yade_scripts.lab import report as lab_report  # noqa: E402
 from yade_scripts.lab.direct_shear import CRUSH_ZONE_BOLT_DIAMETERS  # noqa: E402
 
 OUT = REPO / "results" / "shear" / "table1_mechanisms"
@@ -174,11 +175,15 @@ def collect():
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for r in rows:
+        # Cut where the load has fallen to half its peak (the bolt has broken; past it the
+        # box's reaction rings until the test stops).
         d, p = curves[r["case"]]
-        ax.plot(d, p, label=f"{r['case']}: {r['failure_mode']}, {r['cracks']} cracks")
+        end = lab_report.index_after_failure(p) + 1
+        cut = ", cut at half the peak after it breaks" if end < len(p) else ""
+        ax.plot(d[:end], p[:end],
+                label=f"{r['case']}: {r['failure_mode']}, {r['cracks']} cracks{cut}")
     peak, disp = cases.lab_targets("shear")
-    ax.plot([disp], [peak], "k*", ms=12,
-            label="lab (3D force, per m of thickness as the paper's PFC2D)")
+    ax.plot([disp], [peak], "k*", ms=12, label=lab_report.lab_peak_label((peak, disp)))
     ax.set(xlabel="shear displacement (mm)", ylabel="load (kN per m of thickness)",
            title="direct shear: bolt bonds breaking on force, or on force and moment")
     ax.legend(fontsize=7)

@@ -208,6 +208,10 @@ def collect():
     return table
 
 
+ERROR_FLOOR_PERCENT = 0.1
+"""The smallest error (%) the figure's log axis draws."""
+
+
 def figure(table):
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -217,22 +221,28 @@ def figure(table):
         for i, (method, g) in enumerate(table.groupby("method", sort=False)):
             colour = f"C{i}"
             for r, gr in g.groupby("refinement"):
-                e, w = 100 * gr[error].abs(), gr["wall_s"] / 60
+                # Errors span 0.1% to 1000%: a log axis, with anything under
+                # ERROR_FLOOR_PERCENT drawn at it.
+                e = (100 * gr[error].abs()).clip(lower=ERROR_FLOOR_PERCENT)
+                w = gr["wall_s"] / 60
                 ax.errorbar(w.mean(), e.mean(), yerr=[[e.mean() - e.min()], [e.max() - e.mean()]],
                             fmt=markers.get(r, "x"), color=colour, capsize=3,
                             label=f"{method} d/{r:g}" if ax is axes[0] else None)
                 if error == "peak_error":
                     means.append((w.mean(), e.mean()))
         front = _pareto_front(means if error == "peak_error" else [
-            (gr["wall_s"].mean() / 60, 100 * gr[error].abs().mean())
+            (gr["wall_s"].mean() / 60,
+             max(100 * gr[error].abs().mean(), ERROR_FLOOR_PERCENT))
             for _, gr in table.groupby(["method", "refinement"])])
         ax.plot(*zip(*front), "k--", lw=0.8, label="Pareto front" if ax is axes[0] else None)
         ax.set_xscale("log")
+        ax.set_yscale("log")
         ax.set_xlabel("wall time to the stop (min, one core)")
-        ax.set_ylabel(f"|{error}| (%)")
+        ax.set_ylabel(f"|{error}| (%; under {ERROR_FLOOR_PERCENT:g}% drawn at it)")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=6, ncol=2)
-    fig.suptitle("Pull-out: error against the lab (138 kN/m at 4 mm) and cost, fitted at d, seed 1")
+    fig.suptitle("Pull-out: error against the lab (138 kN at 4 mm, read per m of thickness) "
+                 "and cost, fitted at d, seed 1")
     fig.tight_layout()
     save_figure(fig, OUT / "pareto.png")
 

@@ -25,8 +25,9 @@ Probes
    Factors go up from 0.5 until one is unstable, then two bisections.
 2. sliding: the probe block pulled to 5 mean particle diameters (43 mm, 11 times the lab's
    displacement at peak), past any stop rule. Outcome from the load after the peak: plateau
-   (the mean load over 4-5 d within 10% of the peak of the mean over 2-3 d), rise or fall;
-   and the interface contacts left at the end against those installed (contacts lost when
+   (the mean load over 4-5 d within 10% of the peak of the mean over 2-3 d), rise or fall,
+   prefixed "second rise" when a 0.5 d window mean climbs by more than 0.1 of the peak over
+   the lowest window mean before it (``second_rise_over_peak``); and the interface contacts left at the end against those installed (contacts lost when
    their area is below half of what a rigid bolt sliding 5 d would keep, (L - 5 d) / L).
 3. interface_stiffness: the full pull-out block (base resolution, seed 1) with k_s from 1e7
    to 1e11 N/m^3 and k_n scaled with it (the fitted k_n / k_s kept): the time step the
@@ -304,9 +305,34 @@ def sliding_outcome(disp_over_d, load) -> dict:
         return {"outcome": "not reached", "peak_kN_per_m": peak}
     change = (end.mean() - mid.mean()) / peak
     outcome = "plateau" if abs(change) <= 0.1 else ("rise" if change > 0 else "fall")
-    return {"outcome": outcome, "peak_kN_per_m": peak, "mean_2_3d_over_peak": mid.mean() / peak,
+    # A load that falls after the peak and climbs again is a spurious resistance whatever
+    # the 2-3 d and 4-5 d means say (they can straddle the climb): the mean over each
+    # 0.5 d window after the peak against the lowest window mean before it.
+    rise = second_rise_over_peak(u, p)
+    if rise > 0.1:
+        outcome = "second rise, then " + outcome
+    return {"outcome": outcome, "peak_kN_per_m": peak, "second_rise_over_peak": rise,
+            "mean_2_3d_over_peak": mid.mean() / peak,
             "mean_4_5d_over_peak": end.mean() / peak, "max_after_2d_over_peak": float(
                 p[u >= 2.0].max() / peak)}
+
+
+def second_rise_over_peak(disp_over_d, load, window_d: float = 0.5) -> float:
+    """Largest climb of the load after the peak, over the peak: the mean over each
+    ``window_d`` window (in mean particle diameters) after the peak's window, less the
+    lowest window mean between the peak and it (0 if the load never climbs)."""
+    u, p = np.asarray(disp_over_d, float), np.asarray(load, float)
+    peak = float(p.max())
+    if peak <= 0:
+        return 0.0
+    edges = np.arange(u[int(np.argmax(p))], u.max() + window_d, window_d)
+    means = [p[(u >= a) & (u < b)].mean() for a, b in zip(edges[:-1], edges[1:])
+             if ((u >= a) & (u < b)).any()]
+    lowest, climb = np.inf, 0.0
+    for m in means:
+        lowest = min(lowest, m)
+        climb = max(climb, m - lowest)
+    return float(climb / peak)
 
 
 def run_lab_variant(probe: str, method: BoltMethod, value: float) -> dict:
@@ -389,6 +415,8 @@ def rows_of(runs: list) -> list:
                          "note": f"peak {r['peak_kN_per_m']:.1f} kN/m; load over the peak "
                                  f"{r.get('mean_2_3d_over_peak', math.nan):.3f} at 2-3 d, "
                                  f"{r.get('mean_4_5d_over_peak', math.nan):.3f} at 4-5 d; "
+                                 f"largest climb after the fall "
+                                 f"{r.get('second_rise_over_peak', math.nan):.3f}; "
                                  f"contact area at the end / installed "
                                  f"{r['area_end_over_installed']:.3f} (rigid bolt "
                                  f"{r['rigid_bolt_area_fraction']:.3f}); "

@@ -124,6 +124,20 @@ def test_sliding_outcome_tells_plateau_rise_and_fall(stability):
     assert stability.sliding_outcome(u[u < 3.5], peak[u < 3.5])["outcome"] == "not reached"
 
 
+def test_sliding_outcome_flags_a_climb_after_the_fall(stability):
+    # The strengthened zone's shape: a peak, a fall to near nothing, a climb to 0.4 of the
+    # peak at 2.5-3 d, and a fall again; the 2-3 d and 4-5 d means alone call it a fall.
+    u = np.linspace(0.0, 5.0, 1001)
+    load = np.interp(u, [0.0, 0.2, 1.0, 2.0, 2.5, 3.0, 3.5, 5.0],
+                     [0.0, 500.0, 20.0, 20.0, 200.0, 200.0, 10.0, 10.0])
+    out = stability.sliding_outcome(u, load)
+    assert out["outcome"] == "second rise, then fall"
+    assert 0.3 < out["second_rise_over_peak"] < 0.4
+    # A load that only falls has no climb, whatever its noise below a tenth of the peak.
+    falling = np.interp(u, [0.0, 0.2, 5.0], [0.0, 500.0, 0.0]) + 20.0 * np.sin(40.0 * u)
+    assert stability.second_rise_over_peak(u, falling) < 0.1
+
+
 def test_timestep_row_gives_the_largest_stable_factor_below_the_first_unstable(stability):
     def run(f, stable):
         return {"probe": "timestep", "method": "pim", "value": f, "stable": stable,

@@ -18,7 +18,9 @@ study loads them from there):
     Table 1's bond strengths (7e10, 1.6e9 Pa) no bond of this bolt can break (CohFrict
     bonds break on force, not on bending moment; bolt.py), so there would be no peak.
     A first fit starts from Table 1's k_n and tau = P / (2 R * 1 m).
-  A refit starts from the stored fit (studies/back_analysis.start_point).
+  A refit starts from the stored fit (studies/back_analysis.start_point). Both are fitted
+  to the mean over the packing seeds FIT_SEEDS (``with_packing_seed``), so a fit holds
+  beyond one packing; the base case, whose figures the studies draw, is seed 1.
 """
 from __future__ import annotations
 
@@ -37,6 +39,8 @@ from ..common.provenance import REPO, note_input, provenance
 from .pullout import PullOutTest, run_pullout
 
 TESTS = ("pullout", "shear")
+FIT_SEEDS = (1, 2, 3)
+"""Packing seeds whose mean the back analysis fits and the lab studies report (-)."""
 FITTED_DIR = REPO / "data" / "fitted"
 
 PULLOUT_SETTINGS = dict(pull_velocity_m_per_s=0.5, bolt_density_scale=12.0)
@@ -65,7 +69,9 @@ PARAMETERS = {
 
 
 def lab_targets(test: str) -> tuple:
-    """(peak load kN per m, displacement at peak mm) of the lab test (lab_targets.csv)."""
+    """(peak load kN, displacement at peak mm) of the lab test (lab_targets.csv): a force on
+    the 3D specimen, compared with the model's load per m of slab thickness (the paper's
+    PFC2D convention)."""
     import csv
     note_input(PAPER_DIR / "lab_targets.csv")
     with (PAPER_DIR / "lab_targets.csv").open(newline="") as f:
@@ -144,6 +150,42 @@ def with_parameter(case, name: str, value: float):
     return case.replace(**{attr: value})
 
 
+def with_packing_seed(case, seed: int):
+    """The case on packing seed ``seed`` (-): the pull-out block packed with it; the direct
+    shear's lower and upper blocks with the seed-th pair (2 seed - 1, 2 seed), so that
+    seed 1 is the base case's (1, 2) and no two seeds share a block."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 1:
+        raise ValueError(f"packing seed must be an integer >= 1 (-), got {seed!r}")
+    if isinstance(case, PullOutTest):
+        return case.replace(seed=int(seed))
+    if isinstance(case, DirectShearTest):
+        return case.replace(seeds=(2 * int(seed) - 1, 2 * int(seed)))
+    raise TypeError(f"not a lab case: {type(case).__name__}")
+
+
+def seed_spread(measures) -> dict:
+    """Mean, sample standard deviation and range of [(peak kN/m, disp mm)] over seeds."""
+    a = np.asarray(measures, float).reshape(-1, 2)
+    std = a.std(axis=0, ddof=1) if len(a) > 1 else np.zeros(2)
+    return {"peak_kN_per_m_mean": float(a[:, 0].mean()), "peak_kN_per_m_std": float(std[0]),
+            "peak_kN_per_m_min": float(a[:, 0].min()), "peak_kN_per_m_max": float(a[:, 0].max()),
+            "disp_at_peak_mm_mean": float(a[:, 1].mean()), "disp_at_peak_mm_std": float(std[1])}
+
+
+def run_other_seeds(case, runs_dir, name: str = "base") -> list:
+    """Run the case on every FIT_SEEDS seed but its own (1), store each as
+    ``<name>_s<seed>`` in runs_dir and return their summary rows: the seed spread the
+    studies report beside the lab target."""
+    rows = []
+    for seed in FIT_SEEDS[1:]:
+        changed = with_packing_seed(case, seed)
+        result = run(changed)
+        print(f"{name} seed {seed}:", result.summary(), flush=True)
+        save_run(runs_dir, f"{name}_s{seed}", changed, result)
+        rows.append(summary_row(f"{name}_s{seed}", result))
+    return rows
+
+
 def run(case):
     """Run a PullOutTest or DirectShearTest."""
     return run_pullout(case) if isinstance(case, PullOutTest) else run_direct_shear(case)
@@ -164,7 +206,7 @@ def measured(result) -> tuple:
 
 def summary_row(case_name: str, result) -> dict:
     peak, disp = measured(result)
-    return {"case": case_name, "peak_kN": peak, "disp_at_peak_mm": disp,
+    return {"case": case_name, "peak_kN_per_m": peak, "disp_at_peak_mm": disp,
             "failure_mode": result.failure_mode, "particles": result.particles,
             "steps": result.steps, "wall_s": result.wall_s}
 

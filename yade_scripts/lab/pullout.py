@@ -163,6 +163,16 @@ class PullOutResult(LabResult):
                 "head_balance_error": self.head_balance_error}
 
 
+def held_boundaries(test: PullOutTest) -> list:
+    """[((x0, y0), (x1, y1), label)] (m) of what holds the block, as ``build`` holds it: the
+    bearing plate on the top face beyond plate_clear_radius_m of the bolt, and the fixed
+    base. For figures (``analysis.cracks.plot_crack_map``)."""
+    w, h, x = test.width_m, test.height_m, 0.5 * test.width_m
+    clear = test.plate_clear_radius_m
+    return [((0.0, h), (x - clear, h), "bearing plate"), ((x + clear, h), (w, h), "bearing plate"),
+            ((0.0, 0.0), (w, 0.0), "fixed base")]
+
+
 def build(test: PullOutTest):
     """Build the scene (O.reset() first); returns a dict of its parts."""
     from yade import O

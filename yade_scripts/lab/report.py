@@ -10,7 +10,7 @@ from . import cases as lab_study
 from ..common.atomic_write import save_figure, write_csv
 from ..common.provenance import REPO
 
-SUMMARY_COLUMNS = ["case", "peak_kN", "disp_at_peak_mm", "failure_mode", "particles", "steps",
+SUMMARY_COLUMNS = ["case", "peak_kN_per_m", "disp_at_peak_mm", "failure_mode", "particles", "steps",
                    "wall_s"]
 
 
@@ -30,14 +30,31 @@ def write_summary(test: str, rows: list):
     return table
 
 
+def lab_peak_label(target) -> str:
+    """The lab's peak as what it is: a force on a 3D specimen (kN), which the paper's
+    PFC2D convention compares with the model's load per metre of slab thickness."""
+    return (f"lab peak, {target[0]:g} kN at {target[1]:g} mm\n"
+            "(a 3D force, read per m of thickness\nas in the paper's PFC2D model)")
+
+
 def plot_curves(ax, curves, target=None, title=""):
-    """curves: [(label, disp mm, load kN/m)]; target: (peak kN/m, disp mm) of the lab."""
+    """curves: [(label, disp mm, load kN/m)]; target: (peak kN, disp mm) of the lab."""
     for label, disp, load in curves:
         ax.plot(disp, load, lw=1.2, label=label)
     if target is not None:
-        ax.plot([target[1]], [target[0]], "k*", ms=10, label="lab peak")
+        ax.plot([target[1]], [target[0]], "k*", ms=10, label=lab_peak_label(target))
     ax.set(xlabel="displacement (mm)", ylabel="load (kN per m of thickness)", title=title)
     ax.legend(fontsize=7)
+
+
+def index_after_failure(load, drop=0.5) -> int:
+    """Index of the first record after the peak where the load has fallen below ``drop``
+    times the peak (the end of the curve that an engineer reads: past it the bolt has
+    failed and the load rings), or the last index if it never does."""
+    load = np.asarray(load, float)
+    k = int(np.argmax(load))
+    below = np.nonzero(load[k:] < drop * load[k])[0]
+    return k + int(below[0]) if below.size else len(load) - 1
 
 
 def rate_checks(test: str, base, checks: dict) -> pd.DataFrame:
@@ -46,7 +63,7 @@ def rate_checks(test: str, base, checks: dict) -> pd.DataFrame:
     for name, result in checks.items():
         p0, _ = lab_study.measured(base)
         p1, _ = lab_study.measured(result)
-        rows.append({"check": name, "peak_kN": p1, "base_peak_kN": p0,
+        rows.append({"check": name, "peak_kN_per_m": p1, "base_peak_kN_per_m": p0,
                      "rel_change": p1 / p0 - 1.0, "below_3_percent": abs(p1 / p0 - 1) < 0.03})
     table = pd.DataFrame(rows)
     write_csv(results_dir(test) / "quasi_static_checks.csv", table)
@@ -73,7 +90,7 @@ def collect_sensitivity(test: str):
         s = data["summary"]
         rows.append({"parameter": data["parameter"], "value": data["value"],
                      "unit": lab_study.PARAMETERS[data["parameter"]][0],
-                     "peak_kN": s["peak_kN_per_m"], "disp_at_peak_mm": s["disp_at_peak_mm"],
+                     "peak_kN_per_m": s["peak_kN_per_m"], "disp_at_peak_mm": s["disp_at_peak_mm"],
                      "failure_mode": s["failure_mode"], "particles": s["particles"],
                      "steps": s["steps"], "wall_s": s["wall_s"], "case": path.stem})
         curves.setdefault(data["parameter"], []).append((data["value"], curve))
