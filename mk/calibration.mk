@@ -9,10 +9,17 @@ MATERIALS := data/materials/tunnel_rock.json data/materials/concrete_pullout.jso
 
 # Explicit, never a side effect of another target: studies list the material files as
 # prerequisites (data), and no rule rebuilds them. Calibrates each stale material (or all
-# with FORCE=1); each is written with its tables, together.
+# with FORCE=1); each is written with its tables, together. A calibration records the
+# revision it started from, "-dirty" if a tracked file outside results/ was modified: so it
+# refuses to start from such a tree (the first material's new file
+# would make the second one's record dirty). Commit the material it wrote, then run again.
 calibrate: | deps
 	@for m in tunnel_rock concrete_pullout concrete_shear; do \
 	    if [ "$(FORCE)" = "1" ] || ! $(PY) tools/stale.py data/materials/$$m.json; then \
+	        if [ -n "$$(git status --porcelain --untracked-files=no -- . ':(exclude)results')" ]; then \
+	            echo "make calibrate: tracked files outside results/ are modified; commit them, then run" \
+	                 "make calibrate again (a calibration from a modified tree records -dirty)"; \
+	            git status --short --untracked-files=no -- . ':(exclude)results'; exit 1; fi; \
 	        $(YADE) -n -j1 -x studies/rock/calibrate.py $$m --processes=2 || exit 1; fi; done
 
 # Particle counts of the paper's specimens (results/calibration/specimens.csv).
