@@ -4,6 +4,12 @@ it ran, the data it read) against the files as they are now. A file that gathers
 runs' provenance under "runs" (results/interface/*_provenance.json) is stale when any of
 its runs is.
 
+An input that the run itself rewrote is not held against it: a calibration reads its
+material file as the search's start and then writes the new one (and its provenance.json
+lists that file too). Such an input is a result file whose own provenance has the same
+revision and host and a date inside this run's window (date - wall time to date): it was
+written after this run read it, so the recorded hash is of the file this run replaced.
+
     python3 tools/stale.py RESULT.json [...]
 
 Exit 0 when every result is up to date, 1 when one is stale, with the reason on stdout.
@@ -17,6 +23,48 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from yade_scripts.common.provenance import stale_reason  # noqa: E402
 
 
+def _time(stamp):
+    import calendar
+    import time
+    return calendar.timegm(time.strptime(stamp, "%Y-%m-%dT%H:%M:%SZ"))
+
+
+def rewritten_by_the_run(prov: dict) -> set:
+    """The recorded inputs this run wrote itself (see the module docstring)."""
+    import json
+    from yade_scripts.common.provenance import REPO, _provenance_block
+    try:
+        end = _time(prov["date_utc"])
+        start = end - float(prov.get("wall_time_s") or 0.0) - 1.0
+    except (KeyError, TypeError, ValueError):
+        return set()
+    out = set()
+    for rel in prov.get("inputs") or {}:
+        f = REPO / rel
+        if f.suffix != ".json" or not f.is_file():
+            continue
+        try:
+            other = _provenance_block(json.loads(f.read_text()))
+            when = _time(other["date_utc"])
+        except (ValueError, KeyError, TypeError, AttributeError):
+            continue
+        if (other.get("git_revision") == prov.get("git_revision")
+                and other.get("host") == prov.get("host") and start <= when <= end + 1.0):
+            out.add(rel)
+    return out
+
+
+def _without_own_outputs(data: dict):
+    """data with the inputs the run rewrote itself removed, or None if there are none."""
+    from yade_scripts.common.provenance import _provenance_block
+    prov = _provenance_block(data)
+    own = rewritten_by_the_run(prov)
+    if not own:
+        return None
+    prov["inputs"] = {k: v for k, v in prov["inputs"].items() if k not in own}
+    return data
+
+
 def reason_for(path):
     """stale_reason, run by run for a file of several runs' provenance."""
     import json
@@ -27,7 +75,13 @@ def reason_for(path):
     data = json.loads(path.read_text()) if path.exists() else None
     if not (isinstance(data, dict) and "runs" in data and "git_revision" not in data
             and "provenance" not in data):
-        return stale_reason(path)
+        trimmed = _without_own_outputs(data) if isinstance(data, dict) else None
+        if trimmed is None:
+            return stale_reason(path)
+        with tempfile.NamedTemporaryFile("w", suffix=".json") as f:
+            json.dump(trimmed, f)
+            f.flush()
+            return stale_reason(f.name)
     runs = data["runs"]
     items = runs.items() if isinstance(runs, dict) else enumerate(runs)
     for name, run in items:
