@@ -678,7 +678,10 @@ def methods_fits() -> str:
                           for n, v in f["fitted"].items())
         a = f["achieved"]
         lines.append(f"| {method} | {', '.join(f['fitted'])} | {moves} | "
-                     f"{a['peak_kN_per_m']:.1f} at {a['disp_at_peak_mm']:.2f} | {f['runs']} | "
+                     f"{a['peak_kN_per_m']:.1f} at {a['disp_at_peak_mm']:.2f}"
+                     + (f" (mean of seeds {', '.join(str(k) for k in f['seeds'])})"
+                        if len(f.get("seeds", ())) > 1 else " (seed 1)")
+                     + f" | {f['runs']} | "
                      f"{'yes' if f['accepted'] else 'no'} |")
     return "\n".join(lines)
 
