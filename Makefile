@@ -21,9 +21,14 @@ PIM_SOURCES := $(wildcard engines/include/pim/*.hpp engines/src/*.cpp engines/te
 PIM_MODULE  := yade_scripts/.pim-built
 PKG_SOURCES := $(shell find yade_scripts -name '*.py')
 
-# $(call if-stale,RESULT.json,COMMAND): run COMMAND unless RESULT.json is up to date.
+# $(call if-stale,RESULT.json,COMMAND): run COMMAND unless RESULT.json is up to date. A run
+# records "-dirty" when a tracked file outside results/ is modified, and a fit writes its
+# values into data/, so a run started after a fit in the same tree would be dirty: the
+# command refuses to start from such a tree (ALLOW_DIRTY=1 runs anyway, for experiments
+# whose results are not kept).
 define if-stale
-	@if [ "$(FORCE)" = "1" ] || ! $(PY) tools/stale.py $(1); then $(2); else touch $(1); fi
+	@if [ "$(FORCE)" = "1" ] || ! $(PY) tools/stale.py $(1); then \
+	    $(PY) tools/stale.py --require-clean-tree || exit 1; $(2); else touch $(1); fi
 endef
 
 .PHONY: help deps engines test test-cpp test-py demo clean

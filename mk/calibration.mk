@@ -16,10 +16,7 @@ MATERIALS := data/materials/tunnel_rock.json data/materials/concrete_pullout.jso
 calibrate: | deps
 	@for m in tunnel_rock concrete_pullout concrete_shear; do \
 	    if [ "$(FORCE)" = "1" ] || ! $(PY) tools/stale.py data/materials/$$m.json; then \
-	        if [ -n "$$(git status --porcelain --untracked-files=no -- . ':(exclude)results')" ]; then \
-	            echo "make calibrate: tracked files outside results/ are modified; commit them, then run" \
-	                 "make calibrate again (a calibration from a modified tree records -dirty)"; \
-	            git status --short --untracked-files=no -- . ':(exclude)results'; exit 1; fi; \
+	        $(PY) tools/stale.py --require-clean-tree || exit 1; \
 	        $(YADE) -n -j1 -x studies/rock/calibrate.py $$m --processes=2 || exit 1; fi; done
 
 # Particle counts of the paper's specimens (results/calibration/specimens.csv).

@@ -11,6 +11,10 @@ revision and host and a date inside this run's window (date - wall time to date)
 written after this run read it, so the recorded hash is of the file this run replaced.
 
     python3 tools/stale.py RESULT.json [...]
+    python3 tools/stale.py --require-clean-tree
+
+The second form exits 1, naming the files, when a tracked file outside results/ differs
+from HEAD (a run started now would record "-dirty"); ALLOW_DIRTY=1 lets it pass.
 
 Exit 0 when every result is up to date, 1 when one is stale, with the reason on stdout.
 make runs a study only when this says its result is stale.
@@ -94,7 +98,26 @@ def reason_for(path):
     return None
 
 
+def require_clean_tree() -> int:
+    """0 if a run started now would record a clean revision (or ALLOW_DIRTY=1), else 1."""
+    import os
+    import subprocess
+    from yade_scripts.common.provenance import REPO
+    modified = subprocess.run(
+        ["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)results"],
+        cwd=REPO, capture_output=True, text=True).stdout.rstrip()
+    if not modified or os.environ.get("ALLOW_DIRTY") == "1":
+        return 0
+    print("refusing to run: these tracked files differ from HEAD, so the run would record "
+          "an uncommitted tree (-dirty). Commit them (a fit's data/fitted/*.json, a "
+          "calibration's data/materials/*.json) and run again, or set ALLOW_DIRTY=1:\n"
+          + modified)
+    return 1
+
+
 def main(paths) -> int:
+    if paths == ["--require-clean-tree"]:
+        return require_clean_tree()
     stale = 0
     for p in paths:
         reason = reason_for(p)

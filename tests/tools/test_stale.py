@@ -38,3 +38,25 @@ def test_a_file_the_run_rewrote_is_not_held_against_it(tmp_path, monkeypatch):
     # And the rule does not hide a change of anything else.
     code.write_text("y")
     assert "code.txt changed" in stale.reason_for(material)
+
+
+def test_a_run_refuses_to_start_from_a_modified_tree(tmp_path, monkeypatch, capsys):
+    import subprocess
+    monkeypatch.setattr(provenance, "REPO", tmp_path)
+    monkeypatch.delenv("ALLOW_DIRTY", raising=False)
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run(["git", "init", "-q"], cwd=tmp_path, check=True)
+    (tmp_path / "data").mkdir()
+    (tmp_path / "results").mkdir()
+    (tmp_path / "data" / "fit.json").write_text("{}")
+    (tmp_path / "results" / "r.json").write_text("{}")
+    subprocess.run(["git", "add", "."], cwd=tmp_path, check=True)
+    subprocess.run(git + ["commit", "-qm", "x"], cwd=tmp_path, check=True)
+    assert stale.require_clean_tree() == 0
+    (tmp_path / "results" / "r.json").write_text('{"new": 1}')  # outputs never count
+    assert stale.require_clean_tree() == 0
+    (tmp_path / "data" / "fit.json").write_text('{"fitted": 1}')  # a fit's new values do
+    assert stale.require_clean_tree() == 1
+    assert "data/fit.json" in capsys.readouterr().out
+    monkeypatch.setenv("ALLOW_DIRTY", "1")
+    assert stale.require_clean_tree() == 0
