@@ -26,8 +26,8 @@ Probes
 2. sliding: the probe block pulled to 5 mean particle diameters (43 mm, 11 times the lab's
    displacement at peak), past any stop rule. Outcome from the load after the peak: plateau
    (the mean load over 4-5 d within 10% of the peak of the mean over 2-3 d), rise or fall,
-   prefixed "second rise" when a 0.5 d window mean climbs by more than 0.1 of the peak over
-   the lowest window mean before it (``second_rise_over_peak``); and the interface contacts left at the end against those installed (contacts lost when
+   prefixed "second rise" when, on 0.5 d window means, the load falls by 0.1 of the peak
+   and then climbs again by more than 0.1 of it (``second_rise_over_peak``); and the interface contacts left at the end against those installed (contacts lost when
    their area is below half of what a rigid bolt sliding 5 d would keep, (L - 5 d) / L).
 3. interface_stiffness: the full pull-out block (base resolution, seed 1) with k_s from 1e7
    to 1e11 N/m^3 and k_n scaled with it (the fitted k_n / k_s kept): the time step the
@@ -305,9 +305,8 @@ def sliding_outcome(disp_over_d, load) -> dict:
         return {"outcome": "not reached", "peak_kN_per_m": peak}
     change = (end.mean() - mid.mean()) / peak
     outcome = "plateau" if abs(change) <= 0.1 else ("rise" if change > 0 else "fall")
-    # A load that falls after the peak and climbs again is a spurious resistance whatever
-    # the 2-3 d and 4-5 d means say (they can straddle the climb): the mean over each
-    # 0.5 d window after the peak against the lowest window mean before it.
+    # A load that falls and climbs again is a spurious resistance whatever the 2-3 d and
+    # 4-5 d means say (they can straddle the climb; ``second_rise_over_peak``).
     rise = second_rise_over_peak(u, p)
     if rise > 0.1:
         outcome = "second rise, then " + outcome
@@ -318,20 +317,23 @@ def sliding_outcome(disp_over_d, load) -> dict:
 
 
 def second_rise_over_peak(disp_over_d, load, window_d: float = 0.5) -> float:
-    """Largest climb of the load after the peak, over the peak: the mean over each
-    ``window_d`` window (in mean particle diameters) after the peak's window, less the
-    lowest window mean between the peak and it (0 if the load never climbs)."""
+    """Largest climb of the load after a fall, over the peak: on the means over ``window_d``
+    windows (in mean particle diameters) from the start, the largest rise from window j
+    to a later window k where the load had fallen by at least 0.1 of the peak from an
+    earlier window i to j (0 if it never falls and climbs again). Windows, not records,
+    so a spike (the bonded methods' ringing) is neither a peak nor a climb."""
     u, p = np.asarray(disp_over_d, float), np.asarray(load, float)
     peak = float(p.max())
     if peak <= 0:
         return 0.0
-    edges = np.arange(u[int(np.argmax(p))], u.max() + window_d, window_d)
-    means = [p[(u >= a) & (u < b)].mean() for a, b in zip(edges[:-1], edges[1:])
+    edges = np.arange(0.0, u.max() + window_d, window_d)
+    means = [float(p[(u >= a) & (u < b)].mean()) for a, b in zip(edges[:-1], edges[1:])
              if ((u >= a) & (u < b)).any()]
-    lowest, climb = np.inf, 0.0
-    for m in means:
-        lowest = min(lowest, m)
-        climb = max(climb, m - lowest)
+    climb = 0.0
+    for j in range(1, len(means)):
+        fell = max(means[:j]) - means[j] >= 0.1 * peak
+        if fell and j + 1 < len(means):
+            climb = max(climb, max(means[j + 1:]) - means[j])
     return float(climb / peak)
 
 

@@ -133,6 +133,10 @@ def test_sliding_outcome_flags_a_climb_after_the_fall(stability):
     out = stability.sliding_outcome(u, load)
     assert out["outcome"] == "second rise, then fall"
     assert 0.3 < out["second_rise_over_peak"] < 0.4
+    # The zone's record: the largest load is a spike inside the climb, not the first peak.
+    spiked = load.copy()
+    spiked[np.argmin(np.abs(u - 3.2))] = 600.0
+    assert stability.sliding_outcome(u, spiked)["outcome"] == "second rise, then fall"
     # A load that only falls has no climb, whatever its noise below a tenth of the peak.
     falling = np.interp(u, [0.0, 0.2, 5.0], [0.0, 500.0, 0.0]) + 20.0 * np.sin(40.0 * u)
     assert stability.second_rise_over_peak(u, falling) < 0.1
