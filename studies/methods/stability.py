@@ -411,7 +411,12 @@ def rows_of(runs: list) -> list:
                                  f"{min(r['periods'] for r in rs if r['stable']) if ok else 0:g} "
                                  f"periods or more in {max(r['steps'] for r in rs)} steps at most"})
         elif probe == "sliding":
-            r = rs[0]
+            # The outcome is read again from the stored curve, so a change of the rule
+            # (sliding_outcome) applies to runs made before it.
+            r = {**rs[0], **sliding_outcome(rs[0]["curve"]["disp_over_d"],
+                                            rs[0]["curve"]["load_kN_per_m"])}
+            if "contacts lost" in rs[0]["outcome"]:
+                r["outcome"] += ", contacts lost"
             rows.append({"method": method, "probe": probe, "value": r["value"],
                          "outcome": r["outcome"],
                          "note": f"peak {r['peak_kN_per_m']:.1f} kN/m; load over the peak "
