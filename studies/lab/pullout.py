@@ -38,7 +38,6 @@ import pandas as pd  # noqa: E402
 from yade_scripts.lab import report as lab_report  # noqa: E402
 
 from yade_scripts.lab import cases as lab_study  # noqa: E402
-from yade_scripts.analysis.cracks import plot_crack_map  # noqa: E402
 from yade_scripts.lab.pullout import held_boundaries  # noqa: E402
 from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E402
 
@@ -115,11 +114,12 @@ def figures(case):
     x = 0.5 * case.width_m
     w, h = case.width_m, case.height_m
     fig, ax = plt.subplots(figsize=(7, 4.6))
-    plot_crack_map(ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
-                        "kind": cr.kind.to_numpy(dtype=object)},
-                   bolts=[((x, h - case.embedment_m), (x, h + case.head_length_m))],
-                   outline=(w, h), supports=held_boundaries(case),
-                   title=f"pull-out cracks at the end of the run ({len(cr)} cracked bonds)")
+    lab_report.plot_block_crack_map(
+        ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
+             "kind": cr.kind.to_numpy(dtype=object)},
+        bolts=[((x, h - case.embedment_m), (x, h + case.head_length_m))],
+        outline=(w, h), supports=held_boundaries(case),
+        title=f"pull-out cracks at the end of the run ({len(cr)} cracked bonds)")
     ax.set(xlim=(-10, w * 1e3 + 10), ylim=(-10, (h + case.head_length_m) * 1e3 + 10))
     fig.tight_layout()
     save_figure(fig, OUT / "cracks.png")

@@ -37,7 +37,6 @@ import pandas as pd  # noqa: E402
 from yade_scripts.lab import report as lab_report  # noqa: E402
 
 from yade_scripts.lab import cases as lab_study  # noqa: E402
-from yade_scripts.analysis.cracks import plot_crack_map  # noqa: E402
 from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E402
 
 TEST = "shear"
@@ -90,7 +89,7 @@ def figures(case, result):
     x = 0.5 * case.block_length_m
     top = 2 * case.block_height_m + case.shear_gap_m
     fig, ax = plt.subplots(figsize=(4.5, 4.5))
-    plot_crack_map(ax, result.cracks, bolts=[((x, 0.0), (x, top))],
+    lab_report.plot_block_crack_map(ax, result.cracks, bolts=[((x, 0.0), (x, top))],
                    outline=(case.block_length_m, top),
                    title="direct shear: cracks, broken bolt bonds (x)")
     for y in result.broken_bonds_y_m:

@@ -30,10 +30,10 @@ sys.path.insert(0, os.getcwd())  # yade -x: the package is found from the reposi
 
 import pandas as pd  # noqa: E402
 
-from yade_scripts.analysis.cracks import plot_crack_map  # noqa: E402
 from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E402
 from yade_scripts.common.provenance import REPO  # noqa: E402
 from yade_scripts.lab import cases  # noqa: E402
+from yade_scripts.lab import report as lab_report  # noqa: E402
 from yade_scripts.lab.pullout import held_boundaries  # noqa: E402
 
 OUT = REPO / "results" / "pullout" / "table1_mechanisms"
@@ -96,13 +96,13 @@ def figures(rows):
         cr = pd.read_csv(path)
         fig, ax = plt.subplots(figsize=(7, 4.6))
         x = 0.5 * case.width_m
-        plot_crack_map(ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
-                            "kind": cr.kind.to_numpy(dtype=object)},
-                       bolts=[((x, case.height_m - case.embedment_m),
-                               (x, case.height_m + case.head_length_m))],
-                       outline=(case.width_m, case.height_m),
-                       supports=held_boundaries(case),
-                       title=f"{worst['case']}: {len(cr)} cracked bonds at the end")
+        lab_report.plot_block_crack_map(
+            ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
+                 "kind": cr.kind.to_numpy(dtype=object)},
+            bolts=[((x, case.height_m - case.embedment_m),
+                    (x, case.height_m + case.head_length_m))],
+            outline=(case.width_m, case.height_m), supports=held_boundaries(case),
+            title=f"{worst['case']}: {len(cr)} cracked bonds at the end")
         ax.set(xlim=(-10, case.width_m * 1e3 + 10),
                ylim=(-10, (case.height_m + case.head_length_m) * 1e3 + 10))
         fig.tight_layout()

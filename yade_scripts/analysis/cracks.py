@@ -103,21 +103,8 @@ class CrackRecorder:
         return {"x_m": np.array(xs), "y_m": np.array(ys), "kind": np.array(kinds, dtype=object)}
 
 
-def plot_crack_map(ax, cracks: dict, bolts=(), *, title="", outline=None, supports=()):
-    """Crack map on a matplotlib axis: tensile cracks red, shear cracks blue, bolts black.
-    outline: (width_m, height_m) of the block, drawn from the origin; supports:
-    [((x0, y0), (x1, y1), label)] held boundaries (a bearing plate, a fixed base), drawn
-    as thick grey segments so a crack can be read against what holds the block."""
-    if outline is not None:
-        w, h = outline
-        ax.plot([0, w * 1e3, w * 1e3, 0, 0], [0, 0, h * 1e3, h * 1e3, 0], "-", color="0.3",
-                lw=0.8)
-    colours = {}
-    for (x0, y0), (x1, y1), label in supports:
-        first = label not in colours
-        colours.setdefault(label, ("tab:gray", "tab:brown", "tab:olive")[len(colours) % 3])
-        ax.plot([x0 * 1e3, x1 * 1e3], [y0 * 1e3, y1 * 1e3], "-", color=colours[label], lw=5,
-                alpha=0.6, solid_capstyle="butt", label=label if first else None)
+def plot_crack_map(ax, cracks: dict, bolts=(), *, title=""):
+    """Crack map on a matplotlib axis: tensile cracks red, shear cracks blue, bolts black."""
     for kind, colour in (("tensile", "tab:red"), ("shear", "tab:blue")):
         sel = cracks["kind"] == kind
         ax.plot(cracks["x_m"][sel] * 1e3, cracks["y_m"][sel] * 1e3, ".", ms=3, color=colour,

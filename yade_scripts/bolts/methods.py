@@ -34,16 +34,16 @@ method                 before bonding                          after bonding
 =====================  ======================================  =============================
 
 Status (issue 12)
-  The five methods build and pull out of the reduced pull-out scene of the tests
+  Done: the five methods build and pull out of the reduced pull-out scene of the tests
   (tests/yade_scripts/bolts/test_methods.py: peak, rising branch, force balance, each
   method's defining property); the default (a) is the bolted block's sequence before
-  methods existed, bit for bit (same test file). (c) works only with its whole scene on
-  JCFpm: with a CPM rock YADE crashes (below). Each method's free parameters
-  (``free_parameters``) are back-analysed on the pull-out by
-  studies/methods/pullout_methods.py, and the accuracy, stability and scene-size studies
-  are in studies/methods/ (results/methods/README.md says which fits were accepted and
-  which runs are missing). Not done: the direct shear test with methods
-  (direct_shear.py has no ``method=``).
+  methods existed, bit for bit (same test file), and reproduces the reduced pull-out of
+  tests/yade_scripts/lab/test_pullout.py to every digit. (c) works only with its whole
+  scene on JCFpm: with a CPM rock YADE crashes (below).
+  Not done: each method's back-analysed parameters (``free_parameters``, ``start_note``
+  say what would be fitted and from where; nothing is fitted yet, every method runs on
+  the values it is given), the direct shear test with methods (direct_shear.py has no
+  ``method=``), and the issue's accuracy, stability, scene-size and benchmark studies.
 
 What YADE 2023.02a allowed and refused (checked on this build; studies/bolts/method_checks.py
 repeats the checks)

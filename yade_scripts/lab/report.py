@@ -47,6 +47,23 @@ def plot_curves(ax, curves, target=None, title=""):
     ax.legend(fontsize=7)
 
 
+def plot_block_crack_map(ax, cracks: dict, bolts=(), *, outline, supports=(), title=""):
+    """``analysis.cracks.plot_crack_map`` with the block drawn: outline (width_m, height_m)
+    from the origin, and supports [((x0, y0), (x1, y1), label)] (m), the held boundaries (a
+    bearing plate, a fixed base) as thick segments, so a crack can be read against what
+    holds the block. Here, not in analysis.cracks, whose hash every tunnel case records."""
+    from ..analysis.cracks import plot_crack_map
+    w, h = outline
+    ax.plot([0, w * 1e3, w * 1e3, 0, 0], [0, 0, h * 1e3, h * 1e3, 0], "-", color="0.3", lw=0.8)
+    colours = {}
+    for (x0, y0), (x1, y1), label in supports:
+        first = label not in colours
+        colours.setdefault(label, ("tab:gray", "tab:brown", "tab:olive")[len(colours) % 3])
+        ax.plot([x0 * 1e3, x1 * 1e3], [y0 * 1e3, y1 * 1e3], "-", color=colours[label], lw=5,
+                alpha=0.6, solid_capstyle="butt", label=label if first else None)
+    plot_crack_map(ax, cracks, bolts, title=title)
+
+
 def index_after_failure(load, drop=0.5) -> int:
     """Index of the first record after the peak where the load has fallen below ``drop``
     times the peak (the end of the curve that an engineer reads: past it the bolt has
