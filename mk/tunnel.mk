@@ -27,3 +27,12 @@ results/tunnel/grc_check.csv: studies/tunnel/grc_check.py studies/tunnel/grc_che
 	yade-batch -j2 --job-threads=1 --log 'results/tunnel/raw/batch.grc.@.log' \
 	    studies/tunnel/grc_check.table studies/tunnel/grc_check.py
 	$(YADE) -n -j1 -x studies/tunnel/grc_check.py collect
+
+# A benchmark (run it alone): one step of the basic case, engine by engine, unsupported and
+# with its bolts. PROFILE_SEED picks the packing seed whose ground is loaded (or built).
+PROFILE_SEED ?= 1
+.PHONY: tunnel-step-profile
+tunnel-step-profile: results/tunnel/step_profile_provenance.json
+results/tunnel/step_profile_provenance.json: studies/tunnel/step_profile.py data/materials/tunnel_rock.json \
+                                             $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/step_profile.py $(PROFILE_SEED))
