@@ -37,3 +37,11 @@ tunnel-envelope: $(CALIB_DIR)/tunnel_envelope.json
 $(CALIB_DIR)/tunnel_envelope.json: studies/rock/tunnel_envelope.py data/materials/tunnel_rock.json \
                                    $(CALIB_DIR)/tests.csv | deps
 	$(call if-stale,$@,$(PY) studies/rock/tunnel_envelope.py)
+
+# How far CPM's contact parameters move the concrete's UCS / tensile strength (issue 13
+# item 4): 10 variants x 3 seeds of uniaxial compression and direct tension, 20-wide.
+.PHONY: tension-ratio
+tension-ratio: $(CALIB_DIR)/tension_ratio_provenance.json
+$(CALIB_DIR)/tension_ratio_provenance.json: studies/rock/tension_ratio.py \
+                                            data/materials/concrete_pullout.json | deps
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/rock/tension_ratio.py)
