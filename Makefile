@@ -39,6 +39,7 @@ help:
 	@echo "make tunnel       the tunnel study: every table, closed-form check, figures (results/tunnel/)"
 	@echo "make grc-check    the unsupported tunnel against the Mohr-Coulomb ground reaction curve"
 	@echo "make tunnel-envelope  tunnel_rock strength at 0.5-3 MPa (results/calibration/tunnel_envelope.*)"
+	@echo "make lab-ablation  each PIM correction alone off in the fitted pull-out and direct shear (results/lab/correction_ablation.csv)"
 	@echo "make tension-ratio  how far CPM moves the concrete's UCS / tensile strength (results/calibration/tension_ratio.*)"
 	@echo "make tunnel-step-profile  what one tunnel step costs, engine by engine (a benchmark: run it alone)"
 	@echo "make interface    PIM invariance study, the law's own ratios (results/interface/invariance.*)"

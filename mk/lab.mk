@@ -65,3 +65,18 @@ results/lab/table1_deviation.csv: studies/lab/table1_deviation.py data/fitted/pu
         results/shear/sensitivity.csv results/pullout/table1_mechanisms/summary.csv \
         results/shear/table1_mechanisms/summary.csv
 	$(PY) studies/lab/table1_deviation.py
+
+# Each PIM correction alone off in the fitted pull-out and direct shear (issue 11 item 5),
+# with a time-step noise run; seed 1.
+AB_DIR := results/lab/ablation
+AB_VARIANTS := none area_equalization normal_stiffness_adjustment shear_stiffness_adjustment \
+               surplus_force_recapture shear_force_compensation normal_force_redistribution \
+               timestep_0.9
+.PHONY: lab-ablation
+lab-ablation: results/lab/correction_ablation.csv
+$(AB_DIR)/pullout_%.json: studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/pullout.json | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/correction_ablation.py run pullout $*)
+$(AB_DIR)/shear_%.json: studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/shear.json | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/correction_ablation.py run shear $*)
+results/lab/correction_ablation.csv: $(foreach t,pullout shear,$(foreach v,$(AB_VARIANTS),$(AB_DIR)/$(t)_$(v).json))
+	$(YADE) -n -j1 -x studies/lab/correction_ablation.py collect
