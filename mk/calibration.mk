@@ -42,6 +42,6 @@ $(CALIB_DIR)/tunnel_envelope.json: studies/rock/tunnel_envelope.py data/material
 # item 4): 10 variants x 3 seeds of uniaxial compression and direct tension, 20-wide.
 .PHONY: tension-ratio
 tension-ratio: $(CALIB_DIR)/tension_ratio_provenance.json
-$(CALIB_DIR)/tension_ratio_provenance.json: studies/rock/tension_ratio.py \
+$(CALIB_DIR)/tension_ratio_provenance.json: studies/rock/tension_ratio.py $(PKG_SOURCES) \
                                             data/materials/concrete_pullout.json | deps
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/rock/tension_ratio.py)

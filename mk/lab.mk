@@ -74,9 +74,9 @@ AB_VARIANTS := none area_equalization normal_stiffness_adjustment shear_stiffnes
                timestep_0.9
 .PHONY: lab-ablation
 lab-ablation: results/lab/correction_ablation.csv
-$(AB_DIR)/pullout_%.json: studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/pullout.json | engines
+$(AB_DIR)/pullout_%.json: studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/pullout.json $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/correction_ablation.py run pullout $*)
-$(AB_DIR)/shear_%.json: studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/shear.json | engines
+$(AB_DIR)/shear_%.json: studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/shear.json $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/correction_ablation.py run shear $*)
 results/lab/correction_ablation.csv: $(foreach t,pullout shear,$(foreach v,$(AB_VARIANTS),$(AB_DIR)/$(t)_$(v).json))
 	$(YADE) -n -j1 -x studies/lab/correction_ablation.py collect
