@@ -22,6 +22,7 @@ Writes: results/calibration/tension_ratio.csv (variant, its changes, seed, ucs_P
         poissons_ratio, tensile_strength_Pa, ucs_over_tensile), tension_ratio_summary.csv
         (means over the seeds), tension_ratio.png, tension_ratio_provenance.json.
 """
+import dataclasses
 import os
 import sys
 
@@ -33,9 +34,7 @@ import pandas as pd  # noqa: E402
 from yade_scripts.common.atomic_write import save_figure, write_csv, write_json  # noqa: E402
 from yade_scripts.common.provenance import provenance  # noqa: E402
 from yade_scripts.rock import labtests  # noqa: E402
-from yade_scripts.rock.calibration import (CASES, OUT_DIR, TENSION_RATE_FACTOR,  # noqa: E402
-                                           start_params, steps_for_width)
-from yade_scripts.rock.specimen import generate_packing  # noqa: E402
+from yade_scripts.rock.calibration import CASES, OUT_DIR, start_params, steps_for_width  # noqa: E402,E501
 
 MATERIAL = "concrete_pullout"
 WIDTH = 20
@@ -73,19 +72,18 @@ def variant_params(cpm, change: dict):
 
 
 def main():
-    case = CASES[MATERIAL]
-    cpm0, source = start_params(case)
-    steps = steps_for_width(case.steps_to_peak, case.width_particles, WIDTH)
-    strain = case.expected_peak_strain()
-    packings = {s: generate_packing(labtests.lab_specimen(
-        case.mean_diameter_m, case.size_ratio, width_particles=WIDTH, seed=s)) for s in SEEDS}
+    calibrated = CASES[MATERIAL]
+    cpm0, source = start_params(calibrated)
+    # The calibration's case at WIDTH: its loading rules, the step budget carried to the width.
+    steps = steps_for_width(calibrated.steps_to_peak, calibrated.width_particles, WIDTH)
+    case = dataclasses.replace(calibrated, width_particles=WIDTH, steps_to_peak=steps)
+    packings = {s: case.packing(s) for s in SEEDS}
     rows = []
     for name, change in VARIANTS.items():
         cpm = variant_params(cpm0, change)
         for seed, packing in packings.items():
-            ucs = labtests.run_test(packing, cpm, labtests.quasi_static_loading(strain, steps))
-            ten = labtests.run_test(packing, cpm, labtests.quasi_static_loading(
-                strain, TENSION_RATE_FACTOR * steps, kind="tension"))
+            ucs = labtests.run_test(packing, cpm, case.loading())
+            ten = labtests.run_test(packing, cpm, case.tension_loading())
             rows.append(dict(variant=name, **{f"change_{k}": v for k, v in change.items()},
                              seed=seed, ucs_Pa=ucs.peak_stress_Pa, E_Pa=ucs.youngs_modulus_Pa,
                              poissons_ratio=ucs.poissons_ratio,
