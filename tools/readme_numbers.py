@@ -818,6 +818,37 @@ def bench() -> str:
     return "\n".join(lines)
 
 
+def tension_ratio() -> str:
+    """UCS / direct tensile strength of each contact-parameter variant of the concrete
+    (results/calibration/tension_ratio_summary.csv, means over seeds 1-3)."""
+    t = pd.read_csv(REPO / "results/calibration/tension_ratio_summary.csv")
+    lines = ["| variant | UCS (MPa) | T (MPa) | nu | UCS / T, mean +- sd (range) | in 8-12 |",
+             "|---|---|---|---|---|---|"]
+    for x in t.itertuples():
+        lines.append(f"| {x.variant} | {x.ucs_Pa / 1e6:.1f} | {x.tensile_strength_Pa / 1e6:.2f} | "
+                     f"{x.poissons_ratio:.2f} | {x.ratio_mean:.2f} +- {x.ratio_std:.2f} "
+                     f"({x.ratio_min:.2f} - {x.ratio_max:.2f}) | {x.in_band} |")
+    return "\n".join(lines)
+
+
+def _pct2(x) -> str:
+    return f"{100 * x:+.2f}%"
+
+
+def lab_ablation() -> str:
+    """Each PIM correction off in the fitted lab tests (results/lab/correction_ablation.csv)."""
+    t = pd.read_csv(REPO / "results/lab/correction_ablation.csv")
+    lines = ["| test | correction off | peak (kN/m) | at (mm) | peak change | displacement change | "
+             "time-step noise (peak, displacement) | measurable | revision |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for x in t.itertuples():
+        lines.append(f"| {x.test} | {x.corrections_off} | {x.peak_kN_per_m:.2f} | "
+                     f"{x.disp_at_peak_mm:.2f} | {_pct2(x.peak_change)} | {_pct2(x.disp_change)} | "
+                     f"{_pct2(x.noise_peak_change)}, {_pct2(x.noise_disp_change)} | "
+                     f"{x.measurable} | {x.revision} |")
+    return "\n".join(lines)
+
+
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
@@ -831,7 +862,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "table1_deviation": table1_deviation,
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "shear_lag": shear_lag,
-          "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread}
+          "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread,
+          "tension_ratio": tension_ratio, "lab_ablation": lab_ablation}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 
