@@ -13,8 +13,13 @@ methods: results/methods/pareto.csv results/methods/stability.csv results/method
 methods-fits: $(METHOD_FITS)
 methods-runs: $(METHOD_RUNS)
 
-# A fit runs when missing or stale (its inputs changed); the runs read its values.
-data/fitted/methods/pullout_%.json: | engines
+# What YADE allows for each method, and each method's installed area (the fits' start).
+results/methods/method_checks.json: studies/bolts/method_checks.py $(LAB_DATA) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/method_checks.py)
+
+# A fit runs when missing or stale (its inputs changed, the checks among them); the runs
+# read its values.
+data/fitted/methods/pullout_%.json: | engines results/methods/method_checks.json
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(METHODS_STUDY) fit $*)
 
 results/methods/pullout_runs/%.json: $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
