@@ -8,7 +8,9 @@ calibration's steps to peak scaled with the width (``calibrate.steps_for_width``
 wave needs proportionally more steps to cross a wider specimen. ``--fixed-rate`` keeps the
 calibration's budget at every width (how the first concrete_shear study was run).
 Output: results/calibration/specimen_size[_NAME].csv (width_particles, seed, particles,
-contacts, ucs_Pa, E_Pa, poissons_ratio, steps, wall_s), a .json summary and a .png.
+contacts, ucs_Pa, E_Pa, poissons_ratio, steps, wall_s, packing_iterations,
+packing_iteration_cap), a .json summary and a .png. A packing not at rest within the
+generator's cap is made again with RETRY_CAP_FACTOR times the cap (its row says so).
 
 Read-out, per width: the mean UCS over the seeds and its standard error (std / sqrt(n)).
 Two answers are given, because one packing's UCS scatters by ~10% at 20 diameters:
@@ -23,6 +25,7 @@ at the chosen width is what a calibration run has to average away.
 Run: yade-double -n -j1 -x studies/rock/specimen_size.py [--material=NAME] [--fixed-rate]
      [widths...]
 """
+import dataclasses
 import math
 import os
 import sys
@@ -35,12 +38,30 @@ from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
 from yade_scripts.common.provenance import provenance  # noqa: E402
 from yade_scripts.rock import labtests  # noqa: E402
 from yade_scripts.rock.calibration import CASES, OUT_DIR, start_params, steps_for_width  # noqa: E402,E501
-from yade_scripts.rock.specimen import generate_packing  # noqa: E402
+from yade_scripts.rock.specimen import PackingNotConverged, generate_packing  # noqa: E402
 from yade_scripts.rock.specimen_size import plot, size_summary  # noqa: E402
 
 WIDTHS = [10, 20, 30, 40, 60]
 SEEDS = [1, 2, 3, 4, 5]
 FIXED_RATE = False
+
+
+RETRY_CAP_FACTOR = 4
+"""A packing not at rest within the generator's iteration cap is generated again with this
+many times the cap (-): at 60 diameters wide (7,500 disks) one seed of the five stopped at
+200,000 iterations with a mean overlap of 0.03% of the radius, below the 2% tolerance but
+with one net force still above the rest criterion."""
+
+
+def packing_at_rest(spec):
+    """The spec's packing at rest, and the iteration cap it came to rest within (-); a
+    second not-at-rest is the generator's error (it never returns such a packing)."""
+    try:
+        return generate_packing(spec), spec.max_iterations
+    except PackingNotConverged as first:
+        retry = dataclasses.replace(spec, max_iterations=RETRY_CAP_FACTOR * spec.max_iterations)
+        print(f"{first}; again with max_iterations {retry.max_iterations}", flush=True)
+        return generate_packing(retry), retry.max_iterations
 
 
 def main(material, widths):
@@ -50,7 +71,7 @@ def main(material, widths):
     rows = []
     for wp in widths:
         for seed in SEEDS:
-            packing = generate_packing(labtests.lab_specimen(
+            packing, cap = packing_at_rest(labtests.lab_specimen(
                 case.mean_diameter_m, case.size_ratio, width_particles=wp, seed=seed))
             steps = (case.steps_to_peak if FIXED_RATE else
                      steps_for_width(case.steps_to_peak, case.width_particles, wp))
@@ -60,7 +81,9 @@ def main(material, widths):
                              particles=r.particles,
                              contacts=r.contacts, ucs_Pa=r.peak_stress_Pa,
                              E_Pa=r.youngs_modulus_Pa, poissons_ratio=r.poissons_ratio,
-                             steps=r.steps, wall_s=r.wall_s))
+                             steps=r.steps, wall_s=r.wall_s,
+                             packing_iterations=packing.iterations,
+                             packing_iteration_cap=cap))
             print(rows[-1], flush=True)
     summary = dict(material=material, material_parameters_from=source,
                    rate=("calibration's steps to peak at every width" if FIXED_RATE else
