@@ -10,6 +10,7 @@ and this tool rewrites each block from its CSV (``BLOCKS``). Run it after a stud
 
 --check exits 1 (and names the blocks) when the README is not what the tables say.
 """
+import json
 import math
 import re
 import sys
@@ -849,6 +850,30 @@ def lab_ablation() -> str:
     return "\n".join(lines)
 
 
+def specimen_size() -> str:
+    """Mean UCS against specimen width, seeds 1-5 (results/calibration/specimen_size*.json),
+    against the largest width's mean, with each file's revision and the widths it chose."""
+    lines = ["| material | width (mean diameters) | mean UCS | standard error | "
+             "against the largest width | revision |", "|---|---|---|---|---|---|"]
+    chosen = []
+    for name in ("specimen_size", "specimen_size_tunnel_rock"):
+        path = REPO / "results" / "calibration" / f"{name}.json"
+        if not path.exists():
+            continue
+        d = json.loads(path.read_text())
+        p = d["parameters"]
+        for w, ucs in p["mean_ucs_Pa"].items():
+            rev = d["git_revision"]
+            rev = rev[:12] + ("-dirty" if rev.endswith("-dirty") else "")
+            lines.append(f"| {p['material']} | {w} | {_stress(ucs)} | "
+                         f"{_stress(p['standard_error_ucs_Pa'][w])} | "
+                         f"{_pct2(p['rel_diff_to_largest'][w])} | {rev} |")
+        chosen.append(f"{p['material']}: within 2% of the largest width from "
+                      f"{p['chosen_width_particles']} diameters, within one standard error "
+                      f"from {p['width_within_standard_error']}")
+    return "\n".join(lines + ["", "; ".join(chosen) + "."])
+
+
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
@@ -863,7 +888,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_outcome": tunnel_outcome, "tunnel_bolts": tunnel_bolts,
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread,
-          "tension_ratio": tension_ratio, "lab_ablation": lab_ablation}
+          "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
+          "specimen_size": specimen_size}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 
