@@ -823,13 +823,10 @@ def tension_ratio() -> str:
     """UCS / direct tensile strength of each contact-parameter variant of the concrete
     (results/calibration/tension_ratio_summary.csv, means over seeds 1-3)."""
     t = pd.read_csv(REPO / "results/calibration/tension_ratio_summary.csv")
-    lines = ["| variant | UCS (MPa) | T (MPa) | nu | UCS / T, mean +- sd (range) | in 8-12 |",
-             "|---|---|---|---|---|---|"]
-    for x in t.itertuples():
-        lines.append(f"| {x.variant} | {x.ucs_Pa / 1e6:.1f} | {x.tensile_strength_Pa / 1e6:.2f} | "
-                     f"{x.poissons_ratio:.2f} | {x.ratio_mean:.2f} +- {x.ratio_std:.2f} "
-                     f"({x.ratio_min:.2f} - {x.ratio_max:.2f}) | {x.in_band} |")
-    return "\n".join(lines)
+    return _table("variant | UCS (MPa) | T (MPa) | nu | UCS / T, mean +- sd (range) | in 8-12", (
+        f"{x.variant} | {x.ucs_Pa / 1e6:.1f} | {x.tensile_strength_Pa / 1e6:.2f} | "
+        f"{x.poissons_ratio:.2f} | {x.ratio_mean:.2f} +- {x.ratio_std:.2f} "
+        f"({x.ratio_min:.2f} - {x.ratio_max:.2f}) | {x.in_band}" for x in t.itertuples()))
 
 
 def _pct2(x) -> str:
@@ -839,39 +836,36 @@ def _pct2(x) -> str:
 def lab_ablation() -> str:
     """Each PIM correction off in the fitted lab tests (results/lab/correction_ablation.csv)."""
     t = pd.read_csv(REPO / "results/lab/correction_ablation.csv")
-    lines = ["| test | correction off | peak (kN/m) | at (mm) | peak change | displacement change | "
-             "time-step noise (peak, displacement) | measurable | revision |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    for x in t.itertuples():
-        lines.append(f"| {x.test} | {x.corrections_off} | {x.peak_kN_per_m:.2f} | "
-                     f"{x.disp_at_peak_mm:.2f} | {_pct2(x.peak_change)} | {_pct2(x.disp_change)} | "
-                     f"{_pct2(x.noise_peak_change)}, {_pct2(x.noise_disp_change)} | "
-                     f"{x.measurable} | {x.revision} |")
-    return "\n".join(lines)
+    return _table(
+        "test | correction off | peak (kN/m) | at (mm) | peak change | displacement change | "
+        "time-step noise (peak, displacement) | measurable | revision", (
+            f"{x.test} | {x.corrections_off} | {x.peak_kN_per_m:.2f} | "
+            f"{x.disp_at_peak_mm:.2f} | {_pct2(x.peak_change)} | {_pct2(x.disp_change)} | "
+            f"{_pct2(x.noise_peak_change)}, {_pct2(x.noise_disp_change)} | "
+            f"{x.measurable} | {x.revision}" for x in t.itertuples()))
 
 
 def specimen_size() -> str:
     """Mean UCS against specimen width, seeds 1-5 (results/calibration/specimen_size*.json),
     against the largest width's mean, with each file's revision and the widths it chose."""
-    lines = ["| material | width (mean diameters) | mean UCS | standard error | "
-             "against the largest width | revision |", "|---|---|---|---|---|---|"]
-    chosen = []
+    rows, chosen = [], []
     for name in ("specimen_size", "specimen_size_tunnel_rock"):
         path = REPO / "results" / "calibration" / f"{name}.json"
         if not path.exists():
             continue
         d = json.loads(path.read_text())
         p = d["parameters"]
-        for w, ucs in p["mean_ucs_Pa"].items():
-            rev = d["git_revision"]
-            rev = rev[:12] + ("-dirty" if rev.endswith("-dirty") else "")
-            lines.append(f"| {p['material']} | {w} | {_stress(ucs)} | "
-                         f"{_stress(p['standard_error_ucs_Pa'][w])} | "
-                         f"{_pct2(p['rel_diff_to_largest'][w])} | {rev} |")
+        rev = d["git_revision"][:12] + ("-dirty" if d["git_revision"].endswith("-dirty") else "")
+        rows += [f"{p['material']} | {w} | {_stress(ucs)} | "
+                 f"{_stress(p['standard_error_ucs_Pa'][w])} | "
+                 f"{_pct2(p['rel_diff_to_largest'][w])} | {rev}"
+                 for w, ucs in p["mean_ucs_Pa"].items()]
         chosen.append(f"{p['material']}: within 2% of the largest width from "
                       f"{p['chosen_width_particles']} diameters, within one standard error "
                       f"from {p['width_within_standard_error']}")
-    return "\n".join(lines + ["", "; ".join(chosen) + "."])
+    return (_table("material | width (mean diameters) | mean UCS | standard error | "
+                   "against the largest width | revision", rows)
+            + "\n\n" + "; ".join(chosen) + ".")
 
 
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
