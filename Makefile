@@ -31,6 +31,17 @@ define if-stale
 	    $(PY) tools/stale.py --require-clean-tree || exit 1; $(2); else touch $(1); fi
 endef
 
+# make's timestamps miss most of what a result records (every module it imported, the data
+# it read), so a stale-gated rule also runs when tools/stale.py calls its target stale:
+# $(STALE_GATE) among its prerequisites is FORCE then. The check (a few seconds) runs once,
+# and only when make considers such a rule.
+.SECONDEXPANSION:
+STALE_RESULTS = $(eval STALE_RESULTS := $(shell git ls-files 'results/*.json' \
+    'data/fitted/methods/*.json' | xargs $(PY) tools/stale.py --list-stale))$(STALE_RESULTS)
+STALE_GATE = $$(if $$(filter $$@,$$(STALE_RESULTS)),FORCE)
+.PHONY: FORCE
+FORCE:
+
 .PHONY: help deps engines test test-cpp test-py demo clean
 help:
 	@echo "make demo         the reduced tunnel, unsupported and bolted, and a small pull-out (results/demo/)"

@@ -2,26 +2,26 @@
 .PHONY: interface interface-boundary shear-lag bench
 
 interface: results/interface/invariance_provenance.json
-results/interface/invariance_provenance.json: studies/bolts/interface_invariance.py \
+results/interface/invariance_provenance.json: $(STALE_GATE) studies/bolts/interface_invariance.py \
         studies/bolts/interface_invariance.table $(PKG_SOURCES) $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -x studies/bolts/interface_invariance.py)
 
 # A benchmark: one process per measurement, alternated over 5 repetitions (3 for the scaling; coupling.csv,
 # scaling.csv); nothing else may run on the machine meanwhile (README).
 bench: results/bench/coupling_provenance.json
-results/bench/coupling_provenance.json: studies/bolts/bench_coupling.py $(PKG_SOURCES) \
+results/bench/coupling_provenance.json: $(STALE_GATE) studies/bolts/bench_coupling.py $(PKG_SOURCES) \
                                          $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/bench_coupling.py)
 
 # The interface direct shear read from the boundary (platen force over W t, applied normal
 # stress, platen displacement less the block's own compliance): 3 sizes x 3 seeds, on/off.
 interface-boundary: results/interface/boundary_provenance.json
-results/interface/boundary_provenance.json: studies/bolts/interface_invariance.py \
+results/interface/boundary_provenance.json: $(STALE_GATE) studies/bolts/interface_invariance.py \
         $(PKG_SOURCES) $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/interface_invariance.py --boundary)
 
 # Progressive slip of an elastic bolt against the grouted-bolt (shear-lag) closed form.
 shear-lag: results/interface/shear_lag_provenance.json
-results/interface/shear_lag_provenance.json: studies/bolts/shear_lag.py $(PKG_SOURCES) \
+results/interface/shear_lag_provenance.json: $(STALE_GATE) studies/bolts/shear_lag.py $(PKG_SOURCES) \
         $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/shear_lag.py --rate-check)

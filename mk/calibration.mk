@@ -21,20 +21,20 @@ calibrate: | deps
 
 # Particle counts of the paper's specimens (results/calibration/specimens.csv).
 specimens-report: $(CALIB_DIR)/specimens.json
-$(CALIB_DIR)/specimens.json: studies/rock/specimens_report.py $(PKG_SOURCES) | deps
+$(CALIB_DIR)/specimens.json: $(STALE_GATE) studies/rock/specimens_report.py $(PKG_SOURCES) | deps
 	$(call if-stale,$@,$(PY) studies/rock/specimens_report.py)
 
 # UCS against specimen width, the justification of the calibration specimen size.
 specimen-size: $(CALIB_DIR)/specimen_size.json $(CALIB_DIR)/specimen_size_tunnel_rock.json
-$(CALIB_DIR)/specimen_size.json: studies/rock/specimen_size.py $(MATERIALS) | deps
+$(CALIB_DIR)/specimen_size.json: $(STALE_GATE) studies/rock/specimen_size.py $(MATERIALS) | deps
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/rock/specimen_size.py --material=concrete_shear)
-$(CALIB_DIR)/specimen_size_tunnel_rock.json: studies/rock/specimen_size.py $(MATERIALS) | deps
+$(CALIB_DIR)/specimen_size_tunnel_rock.json: $(STALE_GATE) studies/rock/specimen_size.py $(MATERIALS) | deps
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/rock/specimen_size.py --material=tunnel_rock)
 
 # tunnel_rock's strength at the tunnel's stresses (sigma_3 0.5-3 MPa, seeds 1-3), read
 # from the calibration's tests (tests.csv).
 tunnel-envelope: $(CALIB_DIR)/tunnel_envelope.json
-$(CALIB_DIR)/tunnel_envelope.json: studies/rock/tunnel_envelope.py data/materials/tunnel_rock.json \
+$(CALIB_DIR)/tunnel_envelope.json: $(STALE_GATE) studies/rock/tunnel_envelope.py data/materials/tunnel_rock.json \
                                    $(CALIB_DIR)/tests.csv | deps
 	$(call if-stale,$@,$(PY) studies/rock/tunnel_envelope.py)
 
@@ -42,6 +42,6 @@ $(CALIB_DIR)/tunnel_envelope.json: studies/rock/tunnel_envelope.py data/material
 # item 4): 10 variants x 3 seeds of uniaxial compression and direct tension, 20-wide.
 .PHONY: tension-ratio
 tension-ratio: $(CALIB_DIR)/tension_ratio_provenance.json
-$(CALIB_DIR)/tension_ratio_provenance.json: studies/rock/tension_ratio.py $(PKG_SOURCES) \
+$(CALIB_DIR)/tension_ratio_provenance.json: $(STALE_GATE) studies/rock/tension_ratio.py $(PKG_SOURCES) \
                                             data/materials/concrete_pullout.json | deps
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/rock/tension_ratio.py)

@@ -12,12 +12,12 @@ data/fitted/%.json:
 	@echo "data/fitted/$*.json is missing: run make back-analysis (it overwrites the fitted values)"; exit 1
 
 pullout: results/pullout/runs/base.json
-results/pullout/runs/base.json: studies/lab/pullout.py data/fitted/pullout.json $(LAB_DATA) \
+results/pullout/runs/base.json: $(STALE_GATE) studies/lab/pullout.py data/fitted/pullout.json $(LAB_DATA) \
                                 $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/pullout.py)
 
 shear: results/shear/runs/base.json
-results/shear/runs/base.json: studies/lab/shear.py data/fitted/shear.json $(LAB_DATA) \
+results/shear/runs/base.json: $(STALE_GATE) studies/lab/shear.py data/fitted/shear.json $(LAB_DATA) \
                               $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/shear.py)
 
@@ -51,7 +51,7 @@ $(T1_DIR)/summary.csv: studies/lab/table1_mechanisms.py $(LAB_DATA) $(PKG_SOURCE
 TS_DIR := results/shear/table1_mechanisms
 .PHONY: table1-shear
 table1-shear: $(TS_DIR)/summary.csv
-$(TS_DIR)/%.json: studies/lab/table1_shear.py $(LAB_DATA) data/fitted/shear.json | engines
+$(TS_DIR)/%.json: $(STALE_GATE) studies/lab/table1_shear.py $(LAB_DATA) data/fitted/shear.json | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/table1_shear.py run $*)
 $(TS_DIR)/summary.csv: $(foreach c,table1_force table1_moment fitted_moment,$(TS_DIR)/$(c).json)
 	$(YADE) -n -j1 -x studies/lab/table1_shear.py collect
@@ -74,9 +74,9 @@ AB_VARIANTS := none area_equalization normal_stiffness_adjustment shear_stiffnes
                timestep_0.9
 .PHONY: lab-ablation
 lab-ablation: results/lab/correction_ablation.csv
-$(AB_DIR)/pullout_%.json: studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/pullout.json $(PKG_SOURCES) | engines
+$(AB_DIR)/pullout_%.json: $(STALE_GATE) studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/pullout.json $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/correction_ablation.py run pullout $*)
-$(AB_DIR)/shear_%.json: studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/shear.json $(PKG_SOURCES) | engines
+$(AB_DIR)/shear_%.json: $(STALE_GATE) studies/lab/correction_ablation.py $(LAB_DATA) data/fitted/shear.json $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/correction_ablation.py run shear $*)
 results/lab/correction_ablation.csv: $(foreach t,pullout shear,$(foreach v,$(AB_VARIANTS),$(AB_DIR)/$(t)_$(v).json))
 	$(YADE) -n -j1 -x studies/lab/correction_ablation.py collect

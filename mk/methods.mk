@@ -14,15 +14,15 @@ methods-fits: $(METHOD_FITS)
 methods-runs: $(METHOD_RUNS)
 
 # What YADE allows for each method, and each method's installed area (the fits' start).
-results/methods/method_checks.json: studies/bolts/method_checks.py $(LAB_DATA) | engines
+results/methods/method_checks.json: $(STALE_GATE) studies/bolts/method_checks.py $(LAB_DATA) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/method_checks.py)
 
 # A fit runs when missing or stale (its inputs changed, the checks among them); the runs
 # read its values.
-data/fitted/methods/pullout_%.json: | engines results/methods/method_checks.json
+data/fitted/methods/pullout_%.json: $(STALE_GATE) | engines results/methods/method_checks.json
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(METHODS_STUDY) fit $*)
 
-results/methods/pullout_runs/%.json: $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
+results/methods/pullout_runs/%.json: $(STALE_GATE) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(METHODS_STUDY) run-name $*)
 
 results/methods/pareto.csv: $(METHOD_RUNS)
@@ -50,14 +50,14 @@ STAB_RUNS  := $(foreach m,pim $(METHOD_NAMES),$(STAB_DIR)/timestep_$(m)_0.5.json
                 $(STAB_DIR)/interface_stiffness_$(m)_$(k).json)) \
               $(foreach s,1 3 12 48 192,$(STAB_DIR)/density_pim_$(s).json)
 methods-stability: results/methods/stability.csv
-$(STAB_DIR)/timestep_%_0.5.json: $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
+$(STAB_DIR)/timestep_%_0.5.json: $(STALE_GATE) $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) timestep $*)
-$(STAB_DIR)/sliding_%.json: $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
+$(STAB_DIR)/sliding_%.json: $(STALE_GATE) $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) sliding $*)
-$(STAB_DIR)/interface_stiffness_%.json: $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
+$(STAB_DIR)/interface_stiffness_%.json: $(STALE_GATE) $(STAB_STUDY) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) interface_stiffness \
 	    $(word 1,$(subst _1e, 1e,$*)) $(word 2,$(subst _1e, 1e,$*)))
-$(STAB_DIR)/density_pim_%.json: $(STAB_STUDY) $(METHODS_STUDY) $(LAB_DATA) | engines
+$(STAB_DIR)/density_pim_%.json: $(STALE_GATE) $(STAB_STUDY) $(METHODS_STUDY) $(LAB_DATA) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(STAB_STUDY) density pim $*)
 results/methods/stability.csv: $(STAB_RUNS)
 	$(YADE) -n -j1 -x $(STAB_STUDY) collect
@@ -65,7 +65,7 @@ results/methods/stability.csv: $(STAB_RUNS)
 # The basic tunnel case with method (b) beside the tunnel study's (a) and unsupported case.
 .PHONY: methods-tunnel
 methods-tunnel: results/methods/tunnel.csv
-results/methods/tunnel/pim_plain_bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3_s1.json: \
+results/methods/tunnel/pim_plain_bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3_s1.json: $(STALE_GATE) \
         studies/methods/tunnel_methods.py data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
 	@mkdir -p results/methods/tunnel/raw
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/methods/tunnel_methods.py run pim_plain)
@@ -79,7 +79,7 @@ SCENE_STUDY := studies/methods/scene_size.py
 SCENE_RUNS  := $(foreach d,full w600 h350 w600_h350 w540_h300,$(foreach s,1 2 3,\
                results/methods/scene_size/$(d)_s$(s).json))
 methods-scene-size: results/methods/scene_size.csv
-results/methods/scene_size/%.json: $(SCENE_STUDY) $(METHODS_STUDY) $(LAB_DATA) | engines
+results/methods/scene_size/%.json: $(STALE_GATE) $(SCENE_STUDY) $(METHODS_STUDY) $(LAB_DATA) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(SCENE_STUDY) run-name $*)
 results/methods/scene_size.csv: $(SCENE_RUNS)
 	$(YADE) -n -j1 -x $(SCENE_STUDY) collect

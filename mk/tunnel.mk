@@ -33,6 +33,6 @@ results/tunnel/grc_check.csv: studies/tunnel/grc_check.py studies/tunnel/grc_che
 PROFILE_SEED ?= 1
 .PHONY: tunnel-step-profile
 tunnel-step-profile: results/tunnel/step_profile_provenance.json
-results/tunnel/step_profile_provenance.json: studies/tunnel/step_profile.py data/materials/tunnel_rock.json \
+results/tunnel/step_profile_provenance.json: $(STALE_GATE) studies/tunnel/step_profile.py data/materials/tunnel_rock.json \
                                              $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/step_profile.py $(PROFILE_SEED))

@@ -10,14 +10,24 @@ lists that file too). Such an input is a result file whose own provenance has th
 revision and host and a date inside this run's window (date - wall time to date): it was
 written after this run read it, so the recorded hash is of the file this run replaced.
 
+Nor is a JSON input that was rewritten with the same values: a refit or recalibration
+that reproduces its values to every digit writes a new provenance (revision, date, wall
+time, input hashes) and with it a new file hash, although what its readers read is the
+same. The committed version of the input whose hash the run recorded is found in git
+history; when its content, its provenance keys left out, equals the current file's, that
+input is not held against the run. An input whose recorded version is not in history is
+held against it as before.
+
     python3 tools/stale.py RESULT.json [...]
+    python3 tools/stale.py --list-stale RESULT.json [...]
     python3 tools/stale.py --require-clean-tree
 
 The second form exits 1, naming the files, when a tracked file outside results/ differs
 from HEAD (a run started now would record "-dirty"); ALLOW_DIRTY=1 lets it pass.
 
 Exit 0 when every result is up to date, 1 when one is stale, with the reason on stdout.
-make runs a study only when this says its result is stale.
+make runs a study only when this says its result is stale. --list-stale prints the stale
+ones' paths only, one per line, and exits 0 (the Makefile's STALE_GATE).
 """
 import sys
 from pathlib import Path
@@ -58,11 +68,66 @@ def rewritten_by_the_run(prov: dict) -> set:
     return out
 
 
+PROVENANCE_KEYS = {"date_utc", "git_revision", "host", "inputs", "packings", "python",
+                   "wall_time_s", "yade_version", "provenance"}
+
+
+def _values(data):
+    """A result file's content without its provenance (what a reader of the file uses)."""
+    if not isinstance(data, dict):
+        return data
+    if "provenance" in data:
+        return {k: v for k, v in data.items() if k != "provenance"}
+    return {k: v for k, v in data.items() if k not in PROVENANCE_KEYS}
+
+
+def _committed_version(rel: str, recorded_hash: str):
+    """The parsed content of the committed version of rel whose file hash is recorded_hash,
+    or None (not in history, not JSON)."""
+    import hashlib
+    import json
+    import subprocess
+    from yade_scripts.common.provenance import REPO
+    log = subprocess.run(["git", "log", "--format=%H", "--", rel], cwd=REPO,
+                         capture_output=True, text=True)
+    for commit in log.stdout.split():
+        blob = subprocess.run(["git", "show", f"{commit}:{rel}"], cwd=REPO,
+                              capture_output=True)
+        if blob.returncode == 0 and hashlib.sha256(blob.stdout).hexdigest()[:16] == recorded_hash:
+            try:
+                return json.loads(blob.stdout)
+            except ValueError:
+                return None
+    return None
+
+
+def rewritten_with_the_same_values(prov: dict) -> set:
+    """The recorded JSON inputs that changed on disk only in their provenance."""
+    import json
+    from yade_scripts.common.provenance import REPO, file_hash
+    out = set()
+    for rel, recorded in (prov.get("inputs") or {}).items():
+        f = REPO / rel
+        if f.suffix != ".json" or not f.is_file() or file_hash(f) == recorded:
+            continue
+        old = _committed_version(rel, recorded)
+        if old is None:
+            continue
+        try:
+            now = json.loads(f.read_text())
+        except ValueError:
+            continue
+        if _values(old) == _values(now):
+            out.add(rel)
+    return out
+
+
 def _without_own_outputs(data: dict):
-    """data with the inputs the run rewrote itself removed, or None if there are none."""
+    """data with the inputs not held against the run removed (those the run rewrote
+    itself, those rewritten since with the same values), or None if there are none."""
     from yade_scripts.common.provenance import _provenance_block
     prov = _provenance_block(data)
-    own = rewritten_by_the_run(prov)
+    own = rewritten_by_the_run(prov) | rewritten_with_the_same_values(prov)
     if not own:
         return None
     prov["inputs"] = {k: v for k, v in prov["inputs"].items() if k not in own}
@@ -90,7 +155,7 @@ def reason_for(path):
     items = runs.items() if isinstance(runs, dict) else enumerate(runs)
     for name, run in items:
         with tempfile.NamedTemporaryFile("w", suffix=".json") as f:
-            json.dump(run, f)
+            json.dump((_without_own_outputs(run) if isinstance(run, dict) else None) or run, f)
             f.flush()
             reason = stale_reason(f.name)
         if reason:
@@ -118,6 +183,11 @@ def require_clean_tree() -> int:
 def main(paths) -> int:
     if paths == ["--require-clean-tree"]:
         return require_clean_tree()
+    if paths[:1] == ["--list-stale"]:
+        for p in paths[1:]:
+            if reason_for(p):
+                print(p)
+        return 0
     stale = 0
     for p in paths:
         reason = reason_for(p)

@@ -60,3 +60,35 @@ def test_a_run_refuses_to_start_from_a_modified_tree(tmp_path, monkeypatch, caps
     assert "data/fit.json" in capsys.readouterr().out
     monkeypatch.setenv("ALLOW_DIRTY", "1")
     assert stale.require_clean_tree() == 0
+
+
+def test_an_input_rewritten_with_the_same_values_is_not_held_against_it(tmp_path, monkeypatch):
+    import subprocess
+    monkeypatch.setattr(provenance, "REPO", tmp_path)
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run(["git", "init", "-q"], cwd=tmp_path, check=True)
+    (tmp_path / "data").mkdir()
+    fit = tmp_path / "data" / "fit.json"
+
+    def write_fit(value, revision):
+        fit.write_text(json.dumps({"fitted": {"k_s": value}, "git_revision": revision,
+                                   "date_utc": "2026-12-18T07:00:00Z", "inputs": {}}))
+        subprocess.run(["git", "add", "."], cwd=tmp_path, check=True)
+        subprocess.run(git + ["commit", "-qm", revision], cwd=tmp_path, check=True)
+
+    code = tmp_path / "data" / "code.txt"
+    code.write_text("x")
+    write_fit(1.5e8, "first")
+    run = tmp_path / "run.json"
+    inputs = {"data/fit.json": provenance.file_hash(fit), "data/code.txt": provenance.file_hash(code)}
+    _write(run, "abc", "2026-12-18T08:00:00Z", 10.0, inputs)
+    assert stale.reason_for(run) is None
+    # A refit with the same values: new provenance, new file hash, the same input.
+    write_fit(1.5e8, "second")
+    assert stale.reason_for(run) is None
+    # A refit that moved a value by one digit is a changed input.
+    write_fit(1.5000000000000002e8, "third")
+    assert "data/fit.json changed" in stale.reason_for(run)
+    # So is an input whose recorded version was never committed.
+    _write(run, "abc", "2026-12-18T08:00:00Z", 10.0, dict(inputs, **{"data/fit.json": "0123456789abcdef"}))
+    assert "data/fit.json changed" in stale.reason_for(run)
