@@ -15,8 +15,10 @@ that reproduces its values to every digit writes a new provenance (revision, dat
 time, input hashes) and with it a new file hash, although what its readers read is the
 same. The committed version of the input whose hash the run recorded is found in git
 history; when its content, its provenance keys left out, equals the current file's, that
-input is not held against the run. An input whose recorded version is not in history is
-held against it as before.
+input is not held against the run. In the same way, a Python module whose code is that of
+the recorded version (the same syntax tree once docstrings are left out; comments and
+layout never reach the tree) is not held against it: a docstring or comment changes no
+result. An input whose recorded version is not in history is held against it as before.
 
     python3 tools/stale.py RESULT.json [...]
     python3 tools/stale.py --list-stale RESULT.json [...]
@@ -81,43 +83,72 @@ def _values(data):
     return {k: v for k, v in data.items() if k not in PROVENANCE_KEYS}
 
 
-def _committed_version(rel: str, recorded_hash: str):
-    """The parsed content of the committed version of rel whose file hash is recorded_hash,
-    or None (not in history, not JSON)."""
+_BLOBS = {}
+
+
+def _committed_blob(rel: str, recorded_hash: str):
+    """The bytes of the committed version of rel whose file hash is recorded_hash, or None
+    (not in history)."""
     import hashlib
-    import json
     import subprocess
     from yade_scripts.common.provenance import REPO
-    log = subprocess.run(["git", "log", "--format=%H", "--", rel], cwd=REPO,
-                         capture_output=True, text=True)
-    for commit in log.stdout.split():
-        blob = subprocess.run(["git", "show", f"{commit}:{rel}"], cwd=REPO,
-                              capture_output=True)
-        if blob.returncode == 0 and hashlib.sha256(blob.stdout).hexdigest()[:16] == recorded_hash:
-            try:
-                return json.loads(blob.stdout)
-            except ValueError:
-                return None
-    return None
+    key = (str(REPO), rel, recorded_hash)
+    if key not in _BLOBS:
+        _BLOBS[key] = None
+        log = subprocess.run(["git", "log", "--format=%H", "--", rel], cwd=REPO,
+                             capture_output=True, text=True)
+        for commit in log.stdout.split():
+            blob = subprocess.run(["git", "show", f"{commit}:{rel}"], cwd=REPO,
+                                  capture_output=True)
+            if blob.returncode == 0 and \
+                    hashlib.sha256(blob.stdout).hexdigest()[:16] == recorded_hash:
+                _BLOBS[key] = blob.stdout
+                break
+    return _BLOBS[key]
+
+
+def _code(source):
+    """A module's syntax tree without its docstrings, as text, or None if it does not parse."""
+    import ast
+    try:
+        tree = ast.parse(source)
+    except (SyntaxError, ValueError):
+        return None
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(
+                    getattr(body[0], "value", None), ast.Constant) and isinstance(
+                    body[0].value.value, str):
+                node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree)
+
+
+def _same_content(rel: str, old: bytes, now: bytes) -> bool:
+    """Do the recorded version (old) and the current file (now) give their readers the same
+    content: JSON values without provenance, Python code without docstrings?"""
+    import json
+    if rel.endswith(".json"):
+        try:
+            return _values(json.loads(old)) == _values(json.loads(now))
+        except ValueError:
+            return False
+    if rel.endswith(".py"):
+        a, b = _code(old), _code(now)
+        return a is not None and a == b
+    return False
 
 
 def rewritten_with_the_same_values(prov: dict) -> set:
-    """The recorded JSON inputs that changed on disk only in their provenance."""
-    import json
+    """The recorded inputs that changed on disk but not in what their readers use."""
     from yade_scripts.common.provenance import REPO, file_hash
     out = set()
     for rel, recorded in (prov.get("inputs") or {}).items():
         f = REPO / rel
-        if f.suffix != ".json" or not f.is_file() or file_hash(f) == recorded:
+        if f.suffix not in (".json", ".py") or not f.is_file() or file_hash(f) == recorded:
             continue
-        old = _committed_version(rel, recorded)
-        if old is None:
-            continue
-        try:
-            now = json.loads(f.read_text())
-        except ValueError:
-            continue
-        if _values(old) == _values(now):
+        old = _committed_blob(rel, recorded)
+        if old is not None and _same_content(rel, old, f.read_bytes()):
             out.add(rel)
     return out
 

@@ -92,3 +92,30 @@ def test_an_input_rewritten_with_the_same_values_is_not_held_against_it(tmp_path
     # So is an input whose recorded version was never committed.
     _write(run, "abc", "2026-12-18T08:00:00Z", 10.0, dict(inputs, **{"data/fit.json": "0123456789abcdef"}))
     assert "data/fit.json changed" in stale.reason_for(run)
+
+
+def test_a_module_changed_only_in_docstrings_and_comments_is_not_held_against_it(
+        tmp_path, monkeypatch):
+    import subprocess
+    monkeypatch.setattr(provenance, "REPO", tmp_path)
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run(["git", "init", "-q"], cwd=tmp_path, check=True)
+    (tmp_path / "pkg").mkdir()
+    module = tmp_path / "pkg" / "law.py"
+    other = tmp_path / "pkg" / "other.py"
+    other.write_text("Y = 2\n")
+
+    def commit(source):
+        module.write_text(source)
+        subprocess.run(["git", "add", "."], cwd=tmp_path, check=True)
+        subprocess.run(git + ["commit", "-qm", "x"], cwd=tmp_path, check=True)
+
+    commit('"""Old words."""\n\ndef force(k, u):\n    """k u."""\n    return k * u\n')
+    run = tmp_path / "run.json"
+    _write(run, "abc", "2026-12-18T08:00:00Z", 10.0,
+           {"pkg/law.py": provenance.file_hash(module), "pkg/other.py": provenance.file_hash(other)})
+    commit('"""New words."""\n\n\ndef force(k, u):  # Hooke\n    """Spring force (N)."""\n'
+           '    return k * u\n')
+    assert stale.reason_for(run) is None
+    commit('def force(k, u):\n    return -k * u\n')  # a sign is code
+    assert "pkg/law.py changed" in stale.reason_for(run)
