@@ -40,10 +40,11 @@ Status (issue 12)
   methods existed, bit for bit (same test file), and reproduces the reduced pull-out of
   tests/yade_scripts/lab/test_pullout.py to every digit. (c) works only with its whole
   scene on JCFpm: with a CPM rock YADE crashes (below).
-  Not done: each method's back-analysed parameters (``free_parameters``, ``start_note``
-  say what would be fitted and from where; nothing is fitted yet, every method runs on
-  the values it is given), the direct shear test with methods (direct_shear.py has no
-  ``method=``), and the issue's accuracy, stability, scene-size and benchmark studies.
+  Fitted: each method's free parameters for the pull-out (``free_parameters``, by
+  studies/methods/pullout_methods.py into data/fitted/methods/), and the accuracy,
+  stability and scene-size studies run on them (results/methods/README.md says which
+  runs are current). Not done: the direct shear test with methods (direct_shear.py has
+  no ``method=``).
 
 What YADE 2023.02a allowed and refused (checked on this build; studies/bolts/method_checks.py
 repeats the checks)

@@ -166,7 +166,7 @@ class PullOutResult(LabResult):
 def held_boundaries(test: PullOutTest) -> list:
     """[((x0, y0), (x1, y1), label)] (m) of what holds the block, as ``build`` holds it: the
     bearing plate on the top face beyond plate_clear_radius_m of the bolt, and the fixed
-    base. For figures (``analysis.cracks.plot_crack_map``)."""
+    base. For figures (``lab.report.plot_block_crack_map``)."""
     w, h, x = test.width_m, test.height_m, 0.5 * test.width_m
     clear = test.plate_clear_radius_m
     return [((0.0, h), (x - clear, h), "bearing plate"), ((x + clear, h), (w, h), "bearing plate"),
