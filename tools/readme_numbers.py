@@ -435,10 +435,13 @@ def tunnel_means() -> str:
     for study, column, unit in (("bolt_mass", "bolt_mass_factor", "x"),
                                 ("bolt_stiffness", "bolt_stiffness_cap", "N/m per m"),
                                 ("release_rate", "release_time_s", "s per unit lambda")):
-        for r in s[s.study == study].sort_values(column).itertuples():
+        for r in s[s.study == study].sort_values([column, "bolt_mass_factor"]).itertuples():
             d = _case(r.case)
             at, at0 = _release_at(d, 1.0), _release_at(b, 1.0)
-            lines.append(f"| {study} | {getattr(r, column):g} {unit} | "
+            # A cap run at another mass factor says so (the stiffness alone, at one mass).
+            extra = (f" at bolt mass factor {r.bolt_mass_factor:.3g}"
+                     if study != "bolt_mass" and r.bolt_mass_factor != 1.0 else "")
+            lines.append(f"| {study} | {getattr(r, column):g} {unit}{extra} | "
                          f"{1e3 * at['crown_inward_m']:.0f} | {_pct(at['crown_inward_m'] / at0['crown_inward_m'] - 1)} | "
                          f"{1e3 * at['mean_inward_m']:.0f} | {_pct(at['mean_inward_m'] / at0['mean_inward_m'] - 1)} | "
                          f"{1e3 * r.max_wall_inward_m:.0f} | {_pct(r.max_wall_inward_m / base.max_wall_inward_m - 1)} | "
@@ -868,6 +871,56 @@ def specimen_size() -> str:
             + "\n\n" + "; ".join(chosen) + ".")
 
 
+def tunnel_bolt_limit() -> str:
+    """The bolt stiffness series and its rigid limit (results/tunnel/rigid_bolt_probe.csv),
+    seed 1, along the release and at the final state."""
+    t = pd.read_csv(REPO / "results" / "tunnel" / "rigid_bolt_probe.csv")
+    rigid = t[t.bolt_model == "rigid"]
+    ref = rigid.iloc[0] if len(rigid) else None
+    rows = []
+    for _, r in t.iterrows():
+        label = ("rigid (one clump per bolt)" if r["bolt_model"] == "rigid"
+                 else f"cap {r['cap_N_per_m_per_m']:.3g} N/m per m"
+                 + (f", mass factor {r['bolt_mass_factor']:.3g}" if r["bolt_mass_factor"] != 1 else ""))
+        vs = (_pct(r["crown_at_1_m"] / ref["crown_at_1_m"] - 1) if ref is not None else "-")
+        rows.append(f"{label} | {1e3 * r['crown_at_0.6_m']:.0f} | {1e3 * r['crown_at_0.9_m']:.0f} | "
+                    f"{1e3 * r['crown_at_1_m']:.0f} | {vs} | {1e3 * r['mean_at_1_m']:.0f} | "
+                    f"{r['final_wall_max_m']:.2f} | {r['final_crown_wall_m']:.2f} | {r['dt_s']:.3g} | "
+                    f"{r['steps']} | {str(r['git_revision'])[:7]}")
+    return _table("bolt | crown at lambda 0.6 (mm) | at 0.9 (mm) | at 1 (mm) | at 1 against rigid | "
+                  "mean at 1 (mm) | final wall max (m) | final crown (m) | dt (s) | steps | revision",
+                  rows)
+
+
+def ductility_probe() -> str:
+    """Brittle and ductile tunnel rock: biaxial peak and residual, and the 86 m closed-form
+    case (results/tunnel/ductility_probe.csv)."""
+    t = pd.read_csv(REPO / "results" / "tunnel" / "ductility_probe.csv")
+    b = t[t.part == "biaxial"]
+    rows = [f"{r.material} | {r.sigma3_MPa:g} | {r.peak_sigma1_MPa:.3f} | "
+            f"{r.residual_over_peak:.2f} | {r.end_strain_over_peak_strain:.1f}"
+            for r in b.itertuples()]
+    out = _table("rock | sigma_3 (MPa) | peak sigma_1 (MPa) | residual / peak | end strain / "
+                 "strain at peak", rows)
+    g = t[t.part == "grc_86m"]
+    if len(g):
+        lams = sorted(g["lambda"].unique())
+        rows = []
+        for name, grp in g.groupby("material", sort=False):
+            by = grp.set_index("lambda")
+            first = grp.iloc[-1]
+            state = ("settled" if bool(first.final_converged) else
+                     f"moving, {1e3 * first.final_wall_speed_m_per_s:.0f} mm/s")
+            rows.append(f"{name} | " + " | ".join(
+                f"{by.loc[x, 'dem_over_closed_form']:.2f}" if x in by.index else "-"
+                for x in lams) + f" | {state} | {first.cracked_radius_m:.1f} | "
+                f"{first.git_revision[:7]}")
+        out += "\n\n" + _table("rock | " + " | ".join(f"DEM / closed form at lambda {x:g}"
+                                                     for x in lams)
+                                + " | final state | cracked radius (m) | revision", rows)
+    return out
+
+
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
@@ -883,7 +936,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread,
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
-          "specimen_size": specimen_size}
+          "specimen_size": specimen_size, "tunnel_bolt_limit": tunnel_bolt_limit,
+          "ductility_probe": ductility_probe}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 
