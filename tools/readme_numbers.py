@@ -874,14 +874,32 @@ def specimen_size() -> str:
 def tunnel_bolt_limit() -> str:
     """The bolt stiffness series and its rigid limit (results/tunnel/rigid_bolt_probe.csv),
     seed 1, along the release and at the final state."""
+    import json
+    from yade_scripts.tunnel.study import case_wall
     t = pd.read_csv(REPO / "results" / "tunnel" / "rigid_bolt_probe.csv")
+    # The light rigid bolt (studies/tunnel/rigid_bolt_light_probe.py) in the same columns.
+    for f in sorted((REPO / "results" / "tunnel" / "rigid_bolt_light").glob("rigid_*.json")):
+        d = json.loads(f.read_text())
+        w = case_wall(d)
+        t = pd.concat([t, pd.DataFrame([{
+            "bolt_model": "rigid, light", "cap_N_per_m_per_m": float("inf"),
+            "bolt_mass_factor": float("nan"),
+            "crown_at_0.6_m": _release_at(d, 0.6)["crown_inward_m"],
+            "crown_at_0.9_m": _release_at(d, 0.9)["crown_inward_m"],
+            "crown_at_1_m": _release_at(d, 1.0)["crown_inward_m"],
+            "mean_at_1_m": _release_at(d, 1.0)["mean_inward_m"],
+            "final_wall_max_m": w["max_wall_inward_m"], "final_crown_wall_m": w["crown_wall_m"],
+            "dt_s": d["stages"]["total"]["dt_s"], "steps": d["stages"]["total"]["steps"],
+            "wall_s": d["stages"]["total"]["wall_s"], "git_revision": d["git_revision"]}])],
+            ignore_index=True)
     rigid = t[t.bolt_model == "rigid"]
     ref = rigid.iloc[0] if len(rigid) else None
     rows = []
     for _, r in t.iterrows():
-        label = ("rigid (one clump per bolt)" if r["bolt_model"] == "rigid"
-                 else f"cap {r['cap_N_per_m_per_m']:.3g} N/m per m"
-                 + (f", mass factor {r['bolt_mass_factor']:.3g}" if r["bolt_mass_factor"] != 1 else ""))
+        label = {"rigid": "rigid (one clump per bolt, the basic case's mass)",
+                 "rigid, light": "rigid, mass set by its interface"}.get(
+            r["bolt_model"], f"cap {r['cap_N_per_m_per_m']:.3g} N/m per m"
+            + (f", mass factor {r['bolt_mass_factor']:.3g}" if r["bolt_mass_factor"] != 1 else ""))
         vs = (_pct(r["crown_at_1_m"] / ref["crown_at_1_m"] - 1) if ref is not None else "-")
         rows.append(f"{label} | {1e3 * r['crown_at_0.6_m']:.0f} | {1e3 * r['crown_at_0.9_m']:.0f} | "
                     f"{1e3 * r['crown_at_1_m']:.0f} | {vs} | {1e3 * r['mean_at_1_m']:.0f} | "
