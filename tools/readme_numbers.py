@@ -894,6 +894,15 @@ def tunnel_bolt_limit() -> str:
             ignore_index=True)
     rigid = t[t.bolt_model == "rigid"]
     ref = rigid.iloc[0] if len(rigid) else None
+    # Each cap run's bolt mass against the basic case's (its bolt density scale).
+    from yade_scripts.tunnel import study as tunnel_study
+    scale = {}
+    for row in tunnel_study.read_table(REPO / "studies" / "tunnel" / "bolt_stiffness.table"):
+        f = REPO / "results" / "tunnel" / "cases" / f"{tunnel_study.case_name(row)}.json"
+        if f.exists():
+            scale[(float(row["bolt_stiffness_cap"]), float(row["bolt_mass_factor"]))] = \
+                json.loads(f.read_text())["summary"]["bolt_density_scale"]
+    basic = scale.get((1.6e10, 1.0))
     rows = []
     for _, r in t.iterrows():
         label = {"rigid": "rigid (one clump per bolt, the basic case's mass)",
@@ -901,11 +910,15 @@ def tunnel_bolt_limit() -> str:
             r["bolt_model"], f"cap {r['cap_N_per_m_per_m']:.3g} N/m per m"
             + (f", mass factor {r['bolt_mass_factor']:.3g}" if r["bolt_mass_factor"] != 1 else ""))
         vs = (_pct(r["crown_at_1_m"] / ref["crown_at_1_m"] - 1) if ref is not None else "-")
-        rows.append(f"{label} | {1e3 * r['crown_at_0.6_m']:.0f} | {1e3 * r['crown_at_0.9_m']:.0f} | "
+        sc = scale.get((r["cap_N_per_m_per_m"], r["bolt_mass_factor"]))
+        mass = (f"{sc / basic:.3g}" if sc and basic else
+                "1" if r["bolt_model"] == "rigid" else
+                "(light: below)" if r["bolt_model"] == "rigid, light" else "-")
+        rows.append(f"{label} | {mass} | {1e3 * r['crown_at_0.6_m']:.0f} | {1e3 * r['crown_at_0.9_m']:.0f} | "
                     f"{1e3 * r['crown_at_1_m']:.0f} | {vs} | {1e3 * r['mean_at_1_m']:.0f} | "
                     f"{r['final_wall_max_m']:.2f} | {r['final_crown_wall_m']:.2f} | {r['dt_s']:.3g} | "
                     f"{r['steps']} | {str(r['git_revision'])[:7]}")
-    return _table("bolt | crown at lambda 0.6 (mm) | at 0.9 (mm) | at 1 (mm) | at 1 against rigid | "
+    return _table("bolt | bolt mass / basic case's | crown at lambda 0.6 (mm) | at 0.9 (mm) | at 1 (mm) | at 1 against rigid | "
                   "mean at 1 (mm) | final wall max (m) | final crown (m) | dt (s) | steps | revision",
                   rows)
 
