@@ -913,7 +913,7 @@ def tunnel_bolt_limit() -> str:
         sc = scale.get((r["cap_N_per_m_per_m"], r["bolt_mass_factor"]))
         mass = (f"{sc / basic:.3g}" if sc and basic else
                 "1" if r["bolt_model"] == "rigid" else
-                "(light: below)" if r["bolt_model"] == "rigid, light" else "-")
+                "see below" if r["bolt_model"] == "rigid, light" else "-")
         rows.append(f"{label} | {mass} | {1e3 * r['crown_at_0.6_m']:.0f} | {1e3 * r['crown_at_0.9_m']:.0f} | "
                     f"{1e3 * r['crown_at_1_m']:.0f} | {vs} | {1e3 * r['mean_at_1_m']:.0f} | "
                     f"{r['final_wall_max_m']:.2f} | {r['final_crown_wall_m']:.2f} | {r['dt_s']:.3g} | "
