@@ -878,20 +878,22 @@ def tunnel_bolt_limit() -> str:
     from yade_scripts.tunnel.study import case_wall
     t = pd.read_csv(REPO / "results" / "tunnel" / "rigid_bolt_probe.csv")
     # The light rigid bolt (studies/tunnel/rigid_bolt_light_probe.py) in the same columns.
-    for f in sorted((REPO / "results" / "tunnel" / "rigid_bolt_light").glob("rigid_*.json")):
-        d = json.loads(f.read_text())
-        w = case_wall(d)
-        t = pd.concat([t, pd.DataFrame([{
-            "bolt_model": "rigid, light", "cap_N_per_m_per_m": float("inf"),
-            "bolt_mass_factor": float("nan"),
-            "crown_at_0.6_m": _release_at(d, 0.6)["crown_inward_m"],
-            "crown_at_0.9_m": _release_at(d, 0.9)["crown_inward_m"],
-            "crown_at_1_m": _release_at(d, 1.0)["crown_inward_m"],
-            "mean_at_1_m": _release_at(d, 1.0)["mean_inward_m"],
-            "final_wall_max_m": w["max_wall_inward_m"], "final_crown_wall_m": w["crown_wall_m"],
-            "dt_s": d["stages"]["total"]["dt_s"], "steps": d["stages"]["total"]["steps"],
-            "wall_s": d["stages"]["total"]["wall_s"], "git_revision": d["git_revision"]}])],
-            ignore_index=True)
+    for model, folder in (("rigid, light", "rigid_bolt_light"),
+                          ("rigid, light x1/4", "rigid_bolt_light_quarter")):
+        for f in sorted((REPO / "results" / "tunnel" / folder).glob("rigid_*.json")):
+            d = json.loads(f.read_text())
+            w = case_wall(d)
+            t = pd.concat([t, pd.DataFrame([{
+                "bolt_model": model, "cap_N_per_m_per_m": float("inf"),
+                "bolt_mass_factor": float("nan"),
+                "crown_at_0.6_m": _release_at(d, 0.6)["crown_inward_m"],
+                "crown_at_0.9_m": _release_at(d, 0.9)["crown_inward_m"],
+                "crown_at_1_m": _release_at(d, 1.0)["crown_inward_m"],
+                "mean_at_1_m": _release_at(d, 1.0)["mean_inward_m"],
+                "final_wall_max_m": w["max_wall_inward_m"], "final_crown_wall_m": w["crown_wall_m"],
+                "dt_s": d["stages"]["total"]["dt_s"], "steps": d["stages"]["total"]["steps"],
+                "wall_s": d["stages"]["total"]["wall_s"], "git_revision": d["git_revision"]}])],
+                ignore_index=True)
     rigid = t[t.bolt_model == "rigid"]
     ref = rigid.iloc[0] if len(rigid) else None
     # Each cap run's bolt mass against the basic case's (its bolt density scale).
@@ -906,14 +908,15 @@ def tunnel_bolt_limit() -> str:
     rows = []
     for _, r in t.iterrows():
         label = {"rigid": "rigid (one clump per bolt, the basic case's mass)",
-                 "rigid, light": "rigid, mass set by its interface"}.get(
+                 "rigid, light": "rigid, mass set by its interface",
+                 "rigid, light x1/4": "rigid, a quarter of that mass, half the step"}.get(
             r["bolt_model"], f"cap {r['cap_N_per_m_per_m']:.3g} N/m per m"
             + (f", mass factor {r['bolt_mass_factor']:.3g}" if r["bolt_mass_factor"] != 1 else ""))
         vs = (_pct(r["crown_at_1_m"] / ref["crown_at_1_m"] - 1) if ref is not None else "-")
         sc = scale.get((r["cap_N_per_m_per_m"], r["bolt_mass_factor"]))
         mass = (f"{sc / basic:.3g}" if sc and basic else
                 "1" if r["bolt_model"] == "rigid" else
-                "see below" if r["bolt_model"] == "rigid, light" else "-")
+                "see below" if r["bolt_model"].startswith("rigid, light") else "-")
         rows.append(f"{label} | {mass} | {1e3 * r['crown_at_0.6_m']:.0f} | {1e3 * r['crown_at_0.9_m']:.0f} | "
                     f"{1e3 * r['crown_at_1_m']:.0f} | {vs} | {1e3 * r['mean_at_1_m']:.0f} | "
                     f"{r['final_wall_max_m']:.2f} | {r['final_crown_wall_m']:.2f} | {r['dt_s']:.3g} | "
