@@ -153,7 +153,7 @@ def rewritten_with_the_same_values(prov: dict) -> set:
     return out
 
 
-def _without_own_outputs(data: dict):
+def _without_inputs_not_held(data: dict):
     """data with the inputs not held against the run removed (those the run rewrote
     itself, those rewritten since with the same values), or None if there are none."""
     from yade_scripts.common.provenance import _provenance_block
@@ -175,7 +175,7 @@ def reason_for(path):
     data = json.loads(path.read_text()) if path.exists() else None
     if not (isinstance(data, dict) and "runs" in data and "git_revision" not in data
             and "provenance" not in data):
-        trimmed = _without_own_outputs(data) if isinstance(data, dict) else None
+        trimmed = _without_inputs_not_held(data) if isinstance(data, dict) else None
         if trimmed is None:
             return stale_reason(path)
         with tempfile.NamedTemporaryFile("w", suffix=".json") as f:
@@ -186,7 +186,7 @@ def reason_for(path):
     items = runs.items() if isinstance(runs, dict) else enumerate(runs)
     for name, run in items:
         with tempfile.NamedTemporaryFile("w", suffix=".json") as f:
-            json.dump((_without_own_outputs(run) if isinstance(run, dict) else None) or run, f)
+            json.dump((_without_inputs_not_held(run) if isinstance(run, dict) else None) or run, f)
             f.flush()
             reason = stale_reason(f.name)
         if reason:

@@ -16,7 +16,10 @@ Method.
      calibration.py, CASES["tunnel_rock"]: 30 diameters wide, seed 1, the rate of its
      confined tests), uniaxial and at sigma_3 = 1 MPa, run to 5 times the expected peak
      strain without the usual stop at 80% of the peak: the peak, and the residual stress at
-     the end over the peak.
+     the end (the mean of the last 2% of the records) over the peak. Both tests use the
+     confined tests' local damping (0.7), the uniaxial one too, which the calibration's own
+     uniaxial test does not: so both rocks are compared in one protocol, and the uniaxial
+     peak is not the calibration's UCS.
   2. The closed-form check's 86 m case at seed 1 (grc_check.case_for: hydrostatic p0, no
      gravity, release in stages, the same settling rule and budget) on the ductile rock:
      the mean wall convergence at each stage over the closed form of the calibrated
