@@ -921,9 +921,42 @@ def tunnel_bolt_limit() -> str:
                     f"{1e3 * r['crown_at_1_m']:.0f} | {vs} | {1e3 * r['mean_at_1_m']:.0f} | "
                     f"{r['final_wall_max_m']:.2f} | {r['final_crown_wall_m']:.2f} | {r['dt_s']:.3g} | "
                     f"{r['steps']} | {str(r['git_revision'])[:7]}")
-    return _table("bolt | bolt mass / basic case's | crown at lambda 0.6 (mm) | at 0.9 (mm) | at 1 (mm) | at 1 against rigid | "
-                  "mean at 1 (mm) | final wall max (m) | final crown (m) | dt (s) | steps | revision",
-                  rows)
+    table = _table("bolt | bolt mass / basic case's | crown at lambda 0.6 (mm) | at 0.9 (mm) | at 1 (mm) | at 1 against rigid | "
+                   "mean at 1 (mm) | final wall max (m) | final crown (m) | dt (s) | steps | revision",
+                   rows)
+    # The pairs that take stiffness and mass apart, and the light bolt against no support.
+    key = {(r["bolt_model"], r["cap_N_per_m_per_m"], r["bolt_mass_factor"]): r
+           for _, r in t.iterrows()}
+    cap = lambda c, m=1.0: key.get(("cap", c, m))  # noqa: E731
+    pick = lambda model: next((r for k, r in key.items() if k[0] == model), None)  # noqa: E731
+    none = _case(_case_name_unsupported())
+    unsupported = {lam: _release_at(none, lam)["crown_inward_m"] for lam in (0.6, 0.9, 1.0)}
+    pairs = [("stiffness x3 at one mass (1.5e11 at the 5e10 cap's mass, against 5e10)",
+              cap(1.5e11, 1.0 / 3.0), cap(5e10)),
+             ("rigid against the default cap, at the basic mass", pick("rigid"), cap(1.6e10)),
+             ("mass x3 at one stiffness (1.5e11, mass factor 1 against 1/3)",
+              cap(1.5e11), cap(1.5e11, 1.0 / 3.0)),
+             ("light rigid against rigid at the basic mass", pick("rigid, light"), pick("rigid")),
+             ("a quarter of the light mass, against the light", pick("rigid, light x1/4"),
+              pick("rigid, light")),
+             ("light rigid against no support", pick("rigid, light"), unsupported),
+             ("default cap against no support", cap(1.6e10), unsupported)]
+    lines = []
+    for label, a, b in pairs:
+        if a is None or b is None:
+            continue
+        get = (lambda r, lam: r[{0.6: "crown_at_0.6_m", 0.9: "crown_at_0.9_m",
+                                 1.0: "crown_at_1_m"}[lam]] if not isinstance(r, dict) else r[lam])
+        lines.append(f"{label} | " + " | ".join(_pct(get(a, lam) / get(b, lam) - 1)
+                                                 for lam in (0.6, 0.9, 1.0)))
+    return table + "\n\n" + _table("comparison | crown change at lambda 0.6 | at 0.9 | at 1",
+                                     lines)
+
+
+def _case_name_unsupported() -> str:
+    """The unsupported case of the support study, seed 1."""
+    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
+    return s[(s.study == "support") & (s.support == "none") & (s.seed == 1)].iloc[0].case
 
 
 def ductility_probe() -> str:
