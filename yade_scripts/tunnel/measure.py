@@ -153,7 +153,9 @@ def measure(case, ground, opening, system, cracks) -> dict:
         "ks": pattern.interface.shear_stiffness_N_per_m3 if pattern is not None else float("nan"),
         "lambda_install": pattern.lambda_install if pattern is not None else float("nan"),
         "seed": g.seed,
-        "max_inward_m": float(np.max(u)), "mean_inward_m": float(np.mean(u)),
+        # A perimeter that fell entirely leaves no wall to read: NaN, and the case is kept.
+        "max_inward_m": float(np.max(u)) if u.size else float("nan"),
+        "mean_inward_m": float(np.mean(u)) if u.size else float("nan"),
         "crown_inward_m": crown, "sidewall_inward_m": float(sidewalls),
         "invert_inward_m": invert,
         "max_bolt_force_N": max_bolt,

@@ -162,10 +162,9 @@ def summary_row(study: str, data: dict) -> dict:
     # Cases run before ``settling`` (34e2418) have no wall speed: NaN, never "settled".
     final = data["stages"]["support_and_release"]
     row["final_wall_speed_m_per_s"] = final.get("final_wall_speed_m_per_s", float("nan"))
-    row["final_settled"] = bool(final.get("final_converged")) and \
-        "final_wall_speed_m_per_s" in final
     row["final_steps"] = final.get("final_equilibrium_steps")
     w = case_wall(data)
+    row["final_settled"] = w["settled"]  # one rule: case_wall's
     for k in ("max_wall_inward_m", "crown_wall_m", "sidewall_wall_m"):
         row[k] = w[k]
     for k in EXTRA_COLUMNS:

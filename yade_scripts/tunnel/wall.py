@@ -39,11 +39,15 @@ def detached(angle_deg, inward_m, fallen, mean_diameter_m: float) -> np.ndarray:
     """Mask of the perimeter particles that are not wall (see the module docstring)."""
     a = np.asarray(angle_deg, float)
     u = np.asarray(inward_m, float)
-    out = np.asarray(fallen, bool).copy()
+    fallen = np.asarray(fallen, bool)
+    out = fallen.copy()
     if mean_diameter_m <= 0:
         raise ValueError(f"mean_diameter_m must be > 0 m, got {mean_diameter_m}")
+    # Every particle is tested against the same set (all but the fallen), so the answer
+    # does not depend on the particles' order: a set updated while testing read a block of
+    # three grains as three detached grains in one order and as one in the reverse order.
     for k in range(len(a)):
-        near = (_angular_distance_deg(a, a[k]) <= SECTOR_HALF_WIDTH_DEG) & ~out
+        near = (_angular_distance_deg(a, a[k]) <= SECTOR_HALF_WIDTH_DEG) & ~fallen
         near[k] = False
         if near.any() and u[k] - np.median(u[near]) > DETACHED_DIAMETERS * mean_diameter_m:
             out[k] = True
@@ -68,6 +72,13 @@ def wall_convergence(angle_deg, inward_m, fallen, mean_diameter_m: float) -> dic
     gone = detached(a, u, fallen, mean_diameter_m)
     keep = ~gone
     medians = np.array([sector_median_m(a, u, keep, c) for c in a[keep]])
+    if not np.isfinite(medians).any():
+        # No wall left to read (every perimeter particle fell or stands out): NaN, so that
+        # a case whose whole perimeter fell is reported, not lost to an exception.
+        nan = float("nan")
+        return {"max_wall_inward_m": nan, "angle_of_max_deg": nan, "crown_wall_m": nan,
+                "sidewall_wall_m": nan, "invert_wall_m": nan, "mean_wall_m": nan,
+                "detached": int(gone.sum())}
     k = int(np.nanargmax(medians))
     return {"max_wall_inward_m": float(medians[k]), "angle_of_max_deg": float(a[keep][k]),
             "crown_wall_m": sector_median_m(a, u, keep, 90.0),

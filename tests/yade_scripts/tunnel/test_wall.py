@@ -82,3 +82,33 @@ def test_geometric_wall_keeps_a_crushed_crown():
     assert w["crown_wall_m"] == pytest.approx(1.8)
     assert w["max_wall_inward_m"] == pytest.approx(1.8)
     assert np.isnan(wall.wall_convergence(a, u, np.abs(a - 90.0) <= 30.0, 1.9)["crown_wall_m"])
+
+
+def test_detached_does_not_depend_on_the_particles_order():
+    """A block of three grains 2.1, 1.4 and 1.1 m into the opening, side by side: each is
+    tested against the same wall (all but the fallen), in any order of the particles."""
+    u = elliptic(ANGLES)
+    block = [14, 15, 16]  # 84, 90, 96 deg
+    u[block] += [2.1, 1.4, 1.1]
+    fallen = np.zeros(len(u), bool)
+    reference = wall.detached(ANGLES, u, fallen, D)
+    # The grain 2.1 m in stands out of its stretch; its two neighbours, each beside it
+    # and the 2.1 m grain, do not.
+    assert reference[14] and reference.sum() == 1
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        order = rng.permutation(len(u))
+        got = wall.detached(ANGLES[order], u[order], fallen[order], D)
+        assert np.array_equal(got, reference[order])
+    reverse = np.arange(len(u))[::-1]
+    assert np.array_equal(wall.detached(ANGLES[reverse], u[reverse], fallen, D),
+                          reference[reverse])
+
+
+def test_a_wall_with_no_particle_left_reads_nan():
+    u = elliptic(ANGLES)
+    r = wall.wall_convergence(ANGLES, u, np.ones(len(u), bool), D)
+    assert r["detached"] == len(u)
+    for key in ("max_wall_inward_m", "angle_of_max_deg", "crown_wall_m", "sidewall_wall_m",
+                "invert_wall_m", "mean_wall_m"):
+        assert np.isnan(r[key]), key
