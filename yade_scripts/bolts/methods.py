@@ -43,8 +43,9 @@ Status (issue 12)
   Fitted: each method's free parameters for the pull-out (``free_parameters``, by
   studies/methods/pullout_methods.py into data/fitted/methods/), and the accuracy,
   stability and scene-size studies run on them (results/methods/README.md says which
-  runs are current). Not done: the direct shear test with methods (direct_shear.py has
-  no ``method=``).
+  runs are current). The direct shear test takes ``method=`` for (a) to (d)
+  (tests/yade_scripts/lab/test_direct_shear.py); (e) cannot bolt its joint (no rock bond
+  crosses it) and is refused there. Not done: the methods' direct shear fits and runs.
 
 What YADE 2023.02a allowed and refused (checked on this build; studies/bolts/method_checks.py
 repeats the checks)

@@ -6,7 +6,10 @@ Set-up
     a gap of shear_gap_m between them keeps bonds from forming across the shear plane,
     which is then an unbonded, unloaded joint (as two cast blocks).
   * One bolt of the bolt diameter, vertical through both blocks at their centre, from the
-    bottom face of the lower block to the top face of the upper block.
+    bottom face of the lower block to the top face of the upper block, represented by
+    ``method`` (``bolts.methods.BoltMethod``; default the PIM). Every method but (e) works
+    here; (e) strengthened_zone is refused: its bolt is the zone's rock bonds, and no rock
+    bond crosses the unbonded joint, so its bolt would stop at the shear plane.
   * Shear box: the lower block's bottom row and side columns are fixed; the upper block's
     top row and side columns are moved horizontally (the side columns stop 1.5 mean
     diameters short of the joint, the gap of a shear box) at shear_velocity_m_per_s (reached
@@ -37,18 +40,20 @@ import numpy as np
 from ..analysis import force_balance
 
 from ..common import scene
+from ..bolts import methods
 from ..bolts.body import BoltBodyParameters, bolt_bond_states
 from ..bolts.bond_breakage import ParallelBondBreakage, unbreakable_by_force
 from ..common.conventions import slab_thickness_m
 from ..analysis.cracks import CrackRecorder
-from ..common.guards import EnergyWatch
+from ..common.guards import EnergyWatch, check_timestep, stable_timestep_s
 from ..bolts.interface import Corrections, InterfaceParameters
+from ..bolts.methods import BoltMethod, MethodOptions
 from .result import LabResult
 from ..rock.materials import load_material
 from ..bolts.pim_engine import PimInterface, install_bolt
 from ..rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor
 from .control import DisplacementControl, run_displacement_controlled
-from ..rock.specimen import SpecimenSpec, generate_packing
+from ..rock.specimen import Packing, SpecimenSpec, generate_packing
 from ..common.validation import require_at_least, require_non_negative, require_positive
 
 CRUSH_MIN_CRACKS = 5
@@ -74,6 +79,9 @@ class DirectShearTest:
     bonds_break_on_moment: the bolt's bonds break as PFC's parallel bonds, on the normal
         force with the bending moment (``bolts.bond_breakage``), instead of CohFrict's
         force-only rule.
+    method: the bolt representation (``bolts.methods.BoltMethod`` or its name; not
+        strengthened_zone, module docstring); method_options: its settings
+        (``bolts.methods.MethodOptions``).
     """
     material: str = "concrete_shear"
     block_length_m: float = 0.100
@@ -99,8 +107,15 @@ class DirectShearTest:
     record_every_steps: int = 200
     crack_every_steps: int = 2000
     bonds_break_on_moment: bool = False
+    method: BoltMethod = BoltMethod.PIM
+    method_options: MethodOptions = MethodOptions()
 
     def __post_init__(self):
+        object.__setattr__(self, "method", BoltMethod.of(self.method))
+        if self.method is BoltMethod.STRENGTHENED_ZONE:
+            raise ValueError("method 'strengthened_zone' cannot bolt a joint: its bolt is the "
+                             "zone's rock bonds, and no rock bond crosses the unbonded shear "
+                             "plane (module docstring)")
         for name, unit in (("block_length_m", "m"), ("block_height_m", "m"),
                            ("shear_gap_m", "m"), ("bolt_diameter_m", "m"),
                            ("bolt_density_scale", "(-)"), ("shear_velocity_m_per_s", "m/s"),
@@ -144,6 +159,58 @@ class DirectShearResult(LabResult):
                 "shear_plane_y_mm": self.shear_plane_y_m * 1e3}
 
 
+def _block_packings(test: DirectShearTest, material, d):
+    """The lower and upper block's packings; the upper one's offset (m)."""
+    L, H = test.block_length_m, test.block_height_m
+    packings = [generate_packing(SpecimenSpec(width_m=L, height_m=H, mean_diameter_m=d,
+                                              size_ratio=material.size_ratio, seed=int(seed)))
+                for seed in test.seeds]
+    return packings, (0.0, H + test.shear_gap_m)
+
+
+def _stacked(lower: Packing, upper: Packing, offset_m) -> Packing:
+    """The two blocks as one packing (the lower first), for the methods' scene builder: the
+    same particles at the same places (the offset added as add_bonded_rock adds it)."""
+    spec = dataclasses.replace(lower.spec, height_m=lower.spec.height_m + offset_m[1])
+    centres = np.vstack([lower.centres_m, upper.centres_m + np.asarray(offset_m, float)])
+    return Packing(spec, centres, np.concatenate([lower.radii_m, upper.radii_m]),
+                   max(lower.iterations, upper.iterations),
+                   max(lower.mean_overlap_ratio, upper.mean_overlap_ratio),
+                   max(lower.max_overlap_ratio, upper.max_overlap_ratio),
+                   lower.floaters_removed + upper.floaters_removed)
+
+
+def _scene_pim(test, material, d, t, watch):
+    """(a), (b): the test's own sequence, as before methods reached it (bit for bit)."""
+    from yade import O
+    packings, offset = _block_packings(test, material, d)
+    blocks = [list(add_bonded_rock(packings[0], material)),
+              list(add_bonded_rock(packings[1], material, offset_m=offset))]
+    corrections = test.corrections if test.method is BoltMethod.PIM else Corrections.none()
+    pim = PimInterface(test.interface, t, corrections)
+    O.engines = scene.planar_engines(interaction_radius_factor=bonding_radius_factor(packings[0]),
+                                     damping=test.damping, after_interactions=[pim.engine()],
+                                     after_newton=[watch.engine()])
+    return pim, blocks
+
+
+def _scene_other(test, material, d, t, watch, body, x, top):
+    """(c), (d): the methods' scene builder on the two blocks stacked (it bonds and sets
+    the time step; the caller holds the boxes and sets it again)."""
+    packings, offset = _block_packings(test, material, d)
+    coupling, (bolt,), rock = methods.build_scene(
+        test.method, packing=_stacked(packings[0], packings[1], offset), rock=material,
+        bolts=(((x, 0.0), (x, top)),), bolt_diameter_m=test.bolt_diameter_m, body=body,
+        interface=test.interface, slab_thickness_m=t, corrections=test.corrections,
+        damping=test.damping, timestep_safety=test.timestep_safety,
+        after_newton=[watch.engine()], options=test.method_options)
+    from yade import O
+    plane = offset[1] - 0.5 * test.shear_gap_m
+    blocks = [[i for i in rock if O.bodies[i].state.pos[1] < plane],
+              [i for i in rock if O.bodies[i].state.pos[1] >= plane]]
+    return coupling, bolt, blocks
+
+
 def build(test: DirectShearTest):
     """Build the scene (O.reset() first); returns a dict of its parts."""
     from yade import O
@@ -152,25 +219,19 @@ def build(test: DirectShearTest):
     d = test.mean_diameter_m or material.mean_diameter_m
     L, H = test.block_length_m, test.block_height_m
     plane = H + 0.5 * test.shear_gap_m
-    blocks = []
-    for k, seed in enumerate(test.seeds):
-        packing = generate_packing(SpecimenSpec(width_m=L, height_m=H, mean_diameter_m=d,
-                                                size_ratio=material.size_ratio, seed=int(seed)))
-        blocks.append(list(add_bonded_rock(packing, material,
-                                           offset_m=(0.0, k * (H + test.shear_gap_m)))))
-    rock = blocks[0] + blocks[1]
+    top = 2 * H + test.shear_gap_m
     t = slab_thickness_m(d)
-    pim = PimInterface(test.interface, t, test.corrections)
     watch = EnergyWatch(max_kinetic_energy_J=10.0, period=500)
-    O.engines = scene.planar_engines(interaction_radius_factor=bonding_radius_factor(packing),
-                                     damping=test.damping, after_interactions=[pim.engine()],
-                                     after_newton=[watch.engine()])
     body = test.body.with_density_scale(test.bolt_density_scale)
     if test.bonds_break_on_moment:
         body, sigma_c, tau_c = unbreakable_by_force(body)
     x = 0.5 * L
-    bolt = install_bolt(pim, (x, 0.0), (x, 2 * H + test.shear_gap_m), test.bolt_diameter_m,
-                        body)
+    if test.method.uses_pim:
+        pim, blocks = _scene_pim(test, material, d, t, watch)
+        bolt = install_bolt(pim, (x, 0.0), (x, top), test.bolt_diameter_m, body)
+    else:
+        pim, bolt, blocks = _scene_other(test, material, d, t, watch, body, x, top)
+    rock = blocks[0] + blocks[1]
     breakage = None
     if test.bonds_break_on_moment:
         breakage = ParallelBondBreakage([bolt], sigma_c, tau_c, t)
@@ -189,11 +250,16 @@ def build(test: DirectShearTest):
                 out.append(i)
         return out
     fixed = edge(blocks[0], 0.0)
-    moving = edge(blocks[1], 2 * H + test.shear_gap_m)
+    moving = edge(blocks[1], top)
     for i in fixed + moving:
         O.bodies[i].state.blockedDOFs = "xyzXYZ"
-    bond_and_set_timestep(pim, test.timestep_safety)
-    cracks = CrackRecorder(rock)
+    if test.method.uses_pim:
+        bond_and_set_timestep(pim, test.timestep_safety)
+    else:
+        # Bonded by the builder; the boxes now held do not limit the step (guards).
+        O.dt = stable_timestep_s(pim, test.timestep_safety)
+        check_timestep(O.dt, pim)
+    cracks = methods.crack_recorder(pim, rock)
     bolt_y0 = {i: O.bodies[i].state.pos[1] for i in bolt.ball_ids}
     return dict(pim=pim, bolt=bolt, rock=rock, fixed=fixed, bolt_y0=bolt_y0, moving=moving, cracks=cracks,
                 watch=watch, slab_thickness_m=t, mean_diameter_m=d, shear_plane_y_m=plane,

@@ -51,3 +51,33 @@ def test_bad_input_is_refused_before_anything_runs():
         DirectShearTest(seeds=(1,))
     with pytest.raises(ValueError, match="crack_every_steps.*steps"):
         DirectShearTest(crack_every_steps=0)
+
+
+@pytest.fixture(scope="module", params=["jcfpm_smooth_joint", "bonded_element"])
+def by_method(request):
+    """The reduced test with the bolt represented by another method (bolts.methods)."""
+    from yade import O
+    O.reset()
+    r = run_direct_shear(REDUCED.replace(method=request.param))
+    O.reset()
+    return request.param, r
+
+
+def test_every_bolt_method_shears_at_the_joint_and_balances(by_method):
+    """(c) and (d) carry the joint's shear by the same bolt body: it shears off within
+    two bolt diameters of the joint, at a load of the order of one bond's shear strength
+    (measured: 0.99 (c) and 0.53 (d) of it, 1.21 for the PIM), and the boxes balance."""
+    method, r = by_method
+    assert r.failure_mode.startswith("bolt sheared"), method
+    bond = BOND_SHEAR_STRENGTH_PA * REDUCED.bolt_diameter_m * r.slab_thickness_m
+    assert 0.3 * bond < r.peak_N < 2.0 * bond, method
+    c = r.curve
+    assert c["shear_N"][-1] < 0.6 * r.peak_N
+    assert r.balance_error < 0.10, method
+
+
+def test_a_method_that_cannot_bolt_a_joint_is_refused():
+    with pytest.raises(ValueError, match="strengthened_zone.*joint"):
+        REDUCED.replace(method="strengthened_zone")
+    with pytest.raises(ValueError):
+        REDUCED.replace(method="no_such_method")
