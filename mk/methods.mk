@@ -25,7 +25,21 @@ data/fitted/methods/pullout_%.json: $(STALE_GATE) | engines results/methods/meth
 results/methods/pullout_runs/%.json: $(STALE_GATE) $(METHODS_STUDY) $(METHOD_FITS) $(LAB_DATA) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x $(METHODS_STUDY) run-name $*)
 
-results/methods/pareto.csv: $(METHOD_RUNS)
+# The direct shear with the methods that can bolt a joint ((a) to (d)): fits, then runs at
+# d and d/1.5 x seeds 1-3 (studies/methods/shear_methods.py); they join pareto.csv.
+SHEAR_STUDY := studies/methods/shear_methods.py
+SHEAR_FITS  := $(patsubst %,data/fitted/methods/shear_%.json,pim_plain jcfpm_smooth_joint bonded_element)
+SHEAR_RUNS  := $(foreach m,pim pim_plain jcfpm_smooth_joint bonded_element,$(foreach r,1 1.5,\
+               $(foreach s,1 2 3,results/methods/shear_runs/$(m)_r$(r)_s$(s).json)))
+.PHONY: methods-shear-fits methods-shear-runs
+methods-shear-fits: $(SHEAR_FITS)
+methods-shear-runs: $(SHEAR_RUNS)
+data/fitted/methods/shear_%.json: $(STALE_GATE) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x $(SHEAR_STUDY) fit $*)
+results/methods/shear_runs/%.json: $(STALE_GATE) $(SHEAR_STUDY) $(SHEAR_FITS) data/fitted/shear.json $(LAB_DATA) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x $(SHEAR_STUDY) run-name $*)
+
+results/methods/pareto.csv: $(METHOD_RUNS) $(SHEAR_RUNS)
 	$(YADE) -n -j1 -x $(METHODS_STUDY) collect
 
 # Why the PIM's peak drifts with resolution: the same case without surplus force recapture.

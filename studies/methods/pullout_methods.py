@@ -110,12 +110,20 @@ def fitted_case(method: BoltMethod):
 def fit(method: BoltMethod) -> dict:
     if method is BoltMethod.PIM:
         raise ValueError("method pim: its fit is the lab back analysis (make back-analysis)")
+    return back_analyse("pullout", method, start_case(method), FIT_RUNS / method.value,
+                        fitted_path(method))
+
+
+def back_analyse(test: str, method: BoltMethod, case0, runs_dir, out_path,
+                 record: dict | None = None) -> dict:
+    """Fit the method's free parameters for `test` (METHODS[method].free_parameters) from
+    case0 to the lab's peak and displacement (module docstring, step 1); each run is stored
+    in runs_dir, the fit in out_path with `record` (extra keys, also in its provenance)."""
     started = time.time()
-    peak_kN, disp_mm = lab_cases.lab_targets("pullout")
+    peak_kN, disp_mm = lab_cases.lab_targets(test)
     targets = (Target("peak_kN", peak_kN, AIM * ACCEPT["peak_kN"]),
                Target("disp_at_peak_mm", disp_mm, AIM * ACCEPT["disp_at_peak_mm"]))
-    case0 = start_case(method)
-    names = METHODS[method].free_parameters["pullout"]
+    names = METHODS[method].free_parameters[test]
     start = {n: _value(case0, n) for n in names}
     log = []
 
@@ -125,23 +133,24 @@ def fit(method: BoltMethod) -> dict:
             case = lab_cases.with_parameter(case, name, value)
         result = lab_cases.run(case)
         print(f"[{method.value}] {params} -> {result.summary()}", flush=True)
-        lab_cases.save_run(FIT_RUNS / method.value, f"run{len(log)}", case, result)
+        lab_cases.save_run(runs_dir, f"run{len(log)}", case, result)
         peak, disp = lab_cases.measured(result)
         return peak, max(disp, 1e-6)  # a peak at the first record: no displacement
 
     params, outputs, converged = broyden_fit(run, start, targets,
-                                             METHODS[method].jacobian_guess["pullout"],
+                                             METHODS[method].jacobian_guess[test],
                                              max_runs=6, log=log)
     errors = {"peak_kN": outputs[0] / peak_kN - 1, "disp_at_peak_mm": outputs[1] / disp_mm - 1}
     accepted = all(abs(errors[k]) <= ACCEPT[k] for k in ACCEPT)
-    write_csv(FIT_RUNS / f"{method.value}.csv", pd.DataFrame(log))
-    write_json(fitted_path(method), {
-        "test": "pullout", "method": method.value, "fitted": params,
+    write_csv(runs_dir.parent / f"{method.value}.csv", pd.DataFrame(log))
+    extra = dict(record or {})
+    write_json(out_path, {
+        "test": test, "method": method.value, "fitted": params, **extra,
         "achieved": {"peak_kN_per_m": outputs[0], "disp_at_peak_mm": outputs[1]},
         "targets": {"peak_kN_per_m": peak_kN, "disp_at_peak_mm": disp_mm},
         "rel_errors": errors, "accepted_within": ACCEPT, "accepted": accepted,
         "converged_within_aim": converged, "runs": len(log),
-        **provenance({"targets": [t.__dict__ for t in targets], "start": start,
+        **provenance({"targets": [t.__dict__ for t in targets], "start": start, **extra,
                       "start_case": lab_cases.case_parameters(case0)},
                      wall_time_s=time.time() - started)})
     return {"method": method.value, "fitted": params, "accepted": accepted,
@@ -183,28 +192,36 @@ def prepeak_stiffness_kN_per_mm(disp_mm, load_kN) -> float:
     return float(np.polyfit(d[keep], p[keep], 1)[0])
 
 
+def pareto_row(test: str, data: dict, curve, seed: int) -> dict:
+    """One stored run of `test` (its JSON and its curve, disp mm and load kN/m) as a row
+    of pareto.csv (module docstring: the accuracy measures)."""
+    peak_kN, disp_mm = lab_cases.lab_targets(test)
+    d, p = curve
+    s = data["summary"]
+    return {"method": data["method"], "test": test,
+            "mean_diameter_m": data["parameters"]["mean_diameter_m"],
+            "refinement": data["refinement"], "seed": seed, "particles": s["particles"],
+            "peak_error": s["peak_kN_per_m"] / peak_kN - 1,
+            "disp_error": s["disp_at_peak_mm"] / disp_mm - 1,
+            "stiffness_error": prepeak_stiffness_kN_per_mm(d, p) / (peak_kN / disp_mm) - 1,
+            "wall_s": s["wall_s"], "ms_per_step": 1e3 * s["wall_s"] / s["steps"],
+            "steps": s["steps"], "failure_mode": s["failure_mode"],
+            "git_revision": data["git_revision"]}
+
+
 def collect():
-    peak_kN, disp_mm = lab_cases.lab_targets("pullout")
-    lab_stiffness = peak_kN / disp_mm
     rows = []
     for path in sorted(RUNS.glob("*.json")):
-        data, (d, p) = lab_cases.read_run(RUNS, path.stem)
-        s = data["summary"]
-        rows.append({"method": data["method"], "test": "pullout",
-                     "mean_diameter_m": data["parameters"]["mean_diameter_m"],
-                     "refinement": data["refinement"], "seed": data["seed"],
-                     "particles": s["particles"],
-                     "peak_error": s["peak_kN_per_m"] / peak_kN - 1,
-                     "disp_error": s["disp_at_peak_mm"] / disp_mm - 1,
-                     "stiffness_error": prepeak_stiffness_kN_per_mm(d, p) / lab_stiffness - 1,
-                     "wall_s": s["wall_s"], "ms_per_step": 1e3 * s["wall_s"] / s["steps"],
-                     "steps": s["steps"], "failure_mode": s["failure_mode"],
-                     "git_revision": data["git_revision"]})
+        data, curve = lab_cases.read_run(RUNS, path.stem)
+        rows.append(pareto_row("pullout", data, curve, data["seed"]))
     if not rows:
         raise FileNotFoundError(f"no runs in {RUNS}")
     table = pd.DataFrame(rows).sort_values(["method", "refinement", "seed"])
-    write_csv(OUT / "pareto.csv", table)
     figure(table)
+    # The direct shear's runs (studies/methods/shear_methods.py) join the table.
+    from studies.methods import shear_methods
+    table = pd.concat([table, pd.DataFrame(shear_methods.pareto_rows())], ignore_index=True)
+    write_csv(OUT / "pareto.csv", table)
     return table
 
 
