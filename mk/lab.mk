@@ -70,7 +70,7 @@ results/lab/table1_deviation.csv: studies/lab/table1_deviation.py data/fitted/pu
 # with a time-step noise run; seed 1.
 AB_DIR := results/lab/ablation
 AB_VARIANTS := none area_equalization normal_stiffness_adjustment shear_stiffness_adjustment \
-               surplus_force_recapture shear_force_compensation normal_force_redistribution \
+               surplus_force_recapture normal_force_redistribution \
                timestep_0.9
 .PHONY: lab-ablation
 lab-ablation: results/lab/correction_ablation.csv

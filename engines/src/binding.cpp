@@ -164,17 +164,15 @@ PYBIND11_MODULE(_pim, m) {
         .def_readonly("dilation_angle_deg", &InterfaceParameters::dilation_angle_deg);
 
     py::class_<Corrections>(m, "Corrections")
-        .def(py::init<bool, bool, bool, bool, bool, bool>(),
+        .def(py::init<bool, bool, bool, bool, bool>(),
              py::arg("area_equalization") = true, py::arg("normal_stiffness_adjustment") = true,
              py::arg("shear_stiffness_adjustment") = true,
              py::arg("surplus_force_recapture") = true,
-             py::arg("shear_force_compensation") = true,
              py::arg("normal_force_redistribution") = true)
         .def_readwrite("area_equalization", &Corrections::area_equalization)
         .def_readwrite("normal_stiffness_adjustment", &Corrections::normal_stiffness_adjustment)
         .def_readwrite("shear_stiffness_adjustment", &Corrections::shear_stiffness_adjustment)
         .def_readwrite("surplus_force_recapture", &Corrections::surplus_force_recapture)
-        .def_readwrite("shear_force_compensation", &Corrections::shear_force_compensation)
         .def_readwrite("normal_force_redistribution", &Corrections::normal_force_redistribution);
 
     py::class_<InterfaceSystem>(m, "InterfaceSystem")

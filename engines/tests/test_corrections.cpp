@@ -111,22 +111,25 @@ static void surplus_goes_to_nearest_sticking_neighbours() {
     CHECK_NEAR(ended_row.forces[1].shear_force.x, 10.0, 1e-12);
 }
 
-static void new_contact_takes_neighbours_stress_and_total_is_kept() {
-    for (bool on : {true, false}) {
-        Row row({0.5, 1.5, 2.5});
-        row.forces[0].normal_force = 100.0, row.forces[0].shear_force = {20.0, 0, 0};
-        row.forces[2].normal_force = 300.0, row.forces[2].shear_force = {40.0, 0, 0};
-        row.side[1].is_new = true;
-        row.side[1].area = 0.5;
-        const double shear_before = row.total_shear(), normal_before = row.total_normal();
-        share_with_new_contacts(row.side, on, on, kParams);
-        // Its area's share, 0.5 / (0.5 + 1 + 1), of the neighbours' 400 N and 60 N.
-        CHECK_NEAR(row.forces[1].normal_force, on ? 0.2 * 400.0 : 0.0, 1e-12);
-        CHECK_NEAR(row.forces[1].shear_force.x, on ? 0.2 * 60.0 : 0.0, 1e-12);
-        CHECK(row.forces[0].normal_force > 0.0 && row.forces[2].normal_force > 0.0);
-        CHECK_NEAR(row.total_shear(), shear_before, 1e-12);
-        CHECK_NEAR(row.total_normal(), normal_before, 1e-12);
-    }
+// A new contact takes its area's share of its neighbours' normal force; the face's totals
+// are kept, and the shear force stays where it was (no shear force compensation).
+static void new_contact_takes_neighbours_normal_force_and_total_is_kept() {
+    Row row({0.5, 1.5, 2.5});
+    row.forces[0].normal_force = 100.0, row.forces[0].shear_force = {20.0, 0, 0};
+    row.forces[2].normal_force = 300.0, row.forces[2].shear_force = {40.0, 0, 0};
+    row.side[1].is_new = true;
+    row.side[1].area = 0.5;
+    const double shear_before = row.total_shear(), normal_before = row.total_normal();
+    share_normal_with_new_contacts(row.side);
+    // Its area's share, 0.5 / (0.5 + 1 + 1), of the neighbours' 400 N; each keeps 0.8.
+    CHECK_NEAR(row.forces[1].normal_force, 0.2 * 400.0, 1e-12);
+    CHECK_NEAR(row.forces[0].normal_force, 80.0, 1e-12);
+    CHECK_NEAR(row.forces[2].normal_force, 240.0, 1e-12);
+    CHECK_VEC_NEAR(row.forces[1].shear_force, Vec3{}, 0.0);
+    CHECK_VEC_NEAR(row.forces[0].shear_force, (Vec3{20.0, 0.0, 0.0}), 0.0);
+    CHECK_VEC_NEAR(row.forces[2].shear_force, (Vec3{40.0, 0.0, 0.0}), 0.0);
+    CHECK_NEAR(row.total_shear(), shear_before, 1e-12);
+    CHECK_NEAR(row.total_normal(), normal_before, 1e-12);
 }
 
 static void an_unloaded_neighbour_never_goes_negative() {
@@ -135,7 +138,7 @@ static void an_unloaded_neighbour_never_goes_negative() {
     row.forces[2].normal_force = 300.0, row.forces[2].shear_force = {40.0, 0, 0};
     row.side[1].is_new = true;
     row.side[1].area = 3.0;             // and the newcomer is large
-    share_with_new_contacts(row.side, true, true, kParams);
+    share_normal_with_new_contacts(row.side);
     CHECK(row.forces[0].normal_force >= 0.0);
     CHECK(row.forces[2].normal_force >= 0.0 && row.forces[2].shear_force.x >= 0.0);
     CHECK_NEAR(row.total_normal(), 300.0, 1e-12);
@@ -220,7 +223,7 @@ static void new_contact_taking_normal_force_forgets_its_gap() {
     row.side[1].is_new = true;
     row.side[1].area = 0.5;
     row.forces[1].gap = 1e-3;  // a remembered opening of 1 mm
-    share_with_new_contacts(row.side, false, true, kParams);
+    share_normal_with_new_contacts(row.side);
     ContactForce& fresh = row.forces[1];
     CHECK_NEAR(fresh.normal_force, 80.0, 1e-12);  // 0.5 / 2.5 of 400 N
     CHECK(fresh.gap == 0.0);
@@ -229,42 +232,6 @@ static void new_contact_taking_normal_force_forgets_its_gap() {
     CHECK_VEC_NEAR(fresh.shear_force, xy(-kParams.shear_stiffness * 0.5 * 1e-7, 0.0), 1e-12);
     update_contact(fresh, kParams, 0.5, 1e-6, {});
     CHECK_NEAR(fresh.normal_force, 80.0 + kParams.normal_stiffness * 0.5 * 1e-6, 1e-12);
-}
-
-// Shear force compensation when the newcomer cannot hold its share: it takes up to its own
-// limit, the donors keep the rest (each scaled alike), and the face's total is unchanged.
-// Donors and newcomer on different planes: the newcomer's share is in its own plane.
-static void newcomer_at_its_limit_leaves_the_rest_with_the_donors() {
-    const Vec3 n = xy(-0.6, 0.8), t = xy(0.8, 0.6);  // a tilted face
-    for (double newcomer_normal : {20.0, 0.0}) {
-        Row row({0.5, 1.5, 2.5});
-        for (auto& c : row.side) c.normal = n;
-        row.forces[0].normal_force = 100.0, row.forces[0].shear_force = 40.0 * t;
-        row.forces[2].normal_force = 300.0, row.forces[2].shear_force = 20.0 * t;
-        row.side[1].is_new = true;
-        row.side[1].area = 0.5;
-        row.forces[1].normal_force = newcomer_normal;  // limit 0.5 * 20 = 10 N (or 0)
-        share_with_new_contacts(row.side, true, false, kParams);
-        // Its share, 0.5 / 2.5 of 60 N = 12 N, capped at its limit; the donors give only that.
-        const double taken = 0.5 * newcomer_normal, given = taken / 60.0;
-        CHECK_VEC_NEAR(row.forces[1].shear_force, taken * t, 1e-12);
-        CHECK_VEC_NEAR(row.forces[0].shear_force, 40.0 * (1.0 - given) * t, 1e-12);
-        CHECK_VEC_NEAR(row.forces[2].shear_force, 20.0 * (1.0 - given) * t, 1e-12);
-        CHECK(row.forces[1].slipping);  // at its limit (0 N when it carries no normal force)
-    }
-    // Donors on a face along x (normal y), the newcomer on the tilted plane: it takes 0.2 of
-    // the donors' shear projected into its plane, (60, 0) -> 48 t.
-    Row bent({0.5, 1.5, 2.5});
-    bent.forces[0].normal_force = 100.0, bent.forces[0].shear_force = xy(40.0, 0.0);
-    bent.forces[2].normal_force = 300.0, bent.forces[2].shear_force = xy(20.0, 0.0);
-    bent.side[1].is_new = true;
-    bent.side[1].area = 0.5;
-    bent.side[1].normal = n;
-    bent.forces[1].normal_force = 100.0;  // limit 50 N: room for it all
-    share_with_new_contacts(bent.side, true, false, kParams);
-    CHECK_VEC_NEAR(bent.forces[1].shear_force, 0.2 * 48.0 * t, 1e-12);
-    CHECK_VEC_NEAR(bent.forces[0].shear_force, xy(32.0, 0.0), 1e-12);
-    CHECK_VEC_NEAR(bent.forces[2].shear_force, xy(16.0, 0.0), 1e-12);
 }
 
 // The suffix rows of the correction table, run as the driver runs them on one face.
@@ -295,9 +262,8 @@ struct Face {
 // stays marked; one within its limit is untouched.
 static void suffix_rows_leave_every_contact_within_its_limit() {
     const Vec3 n = xy(-0.6, 0.8), t = xy(0.8, 0.6);
-    {   // Normal force redistribution alone (the shear stays with the donors).
+    {   // Normal force redistribution (the shear stays with the donors).
         Corrections c;
-        c.shear_force_compensation = false;
         Face face(kParams, {0.5, 1.5, 2.5, 5.5}, n);  // mu 0.5, no cohesion
         auto& f = face.forces;
         face.step.view[1].is_new = true;
@@ -316,8 +282,8 @@ static void suffix_rows_leave_every_contact_within_its_limit() {
         CHECK_VEC_NEAR(f[3].shear_force, 50.0 * t, 1e-12);   // not a donor: untouched,
         CHECK(f[3].slipping);                                // still marked slipping
     }
-    {   // All corrections, brittle cohesion: bonded donors below their limits (99%), a
-        // newcomer arriving after installation (not bonded) that can hold only mu F_n.
+    {   // Brittle cohesion: bonded donors below their limits (99%), a newcomer arriving
+        // after installation (not bonded), which takes normal force but no shear.
         InterfaceParameters p{2.0e8, 9.0e7, 0.5, 100.0, true};  // c A = 100 N
         Face face(p, {0.5, 1.5, 2.5}, n);
         auto& f = face.forces;
@@ -330,20 +296,16 @@ static void suffix_rows_leave_every_contact_within_its_limit() {
         CHECK_NEAR(f[1].normal_force, 400.0 / 3.0, 1e-12);
         CHECK_NEAR(f[0].normal_force, 200.0, 1e-12);
         CHECK_NEAR(f[2].normal_force, 200.0 / 3.0, 1e-12);
-        // Shear: its third of 396 N is 132 N, it holds 0.5 * 400/3 N; the donors give that
-        // much, in proportion: 247.5 and 148.5 N times (1 - (200/3) / 396).
-        const double held = 200.0 / 3.0, keep = 1.0 - held / 396.0;
-        CHECK_VEC_NEAR(f[1].shear_force, held * t, 1e-12);
-        CHECK(f[1].slipping);
-        // The first donor keeps 205.8 N, above its new limit 0.5 * 200 + 100 = 200 N: its
+        CHECK_VEC_NEAR(f[1].shear_force, Vec3{}, 0.0);
+        CHECK(!f[1].slipping);
+        // The first donor keeps 247.5 N, above its new limit 0.5 * 200 + 100 = 200 N: its
         // brittle bond breaks, and it is capped at friction alone, 0.5 * 200 N.
-        CHECK(247.5 * keep > 200.0);
         CHECK_VEC_NEAR(f[0].shear_force, 100.0 * t, 1e-12);
         CHECK(f[0].slipping && !f[0].bonded);
-        CHECK(f[2].bonded);
-        // The second keeps 123.5 N, within 0.5 * 200/3 + 100 = 133.3 N.
-        CHECK_VEC_NEAR(f[2].shear_force, 148.5 * keep * t, 1e-12);
-        CHECK(!f[2].slipping);
+        // The second keeps 148.5 N, above 0.5 * 200/3 + 100 = 133.3 N: broken too, friction
+        // alone, 0.5 * 200/3 N.
+        CHECK_VEC_NEAR(f[2].shear_force, (100.0 / 3.0) * t, 1e-12);
+        CHECK(f[2].slipping && !f[2].bonded);
     }
 }
 
@@ -352,12 +314,11 @@ int main() {
     areas_sum_to_interface_area_for_any_arrangement();
     stiffness_adjustment_follows_area();
     surplus_goes_to_nearest_sticking_neighbours();
-    new_contact_takes_neighbours_stress_and_total_is_kept();
+    new_contact_takes_neighbours_normal_force_and_total_is_kept();
     ended_contact_normal_force_goes_to_neighbours();
     an_unloaded_neighbour_never_goes_negative();
     area_rule_shares_gaps_up_to_twice_the_two_shadows();
     new_contact_taking_normal_force_forgets_its_gap();
-    newcomer_at_its_limit_leaves_the_rest_with_the_donors();
     suffix_rows_leave_every_contact_within_its_limit();
     TEST_MAIN_END();
 }

@@ -420,18 +420,16 @@ static void a_separated_particle_carries_force_only_after_its_gap_closes() {
 }
 
 // A newcomer between two loaded, sliding (or nearly sliding) particles takes a third of
-// their normal force; the donors keep less strength, and none may be left holding more shear
-// than its limit. (1) Normal force redistribution without shear compensation: the donors
-// keep their shear and must be capped at mu times their new normal force. (2) All
-// corrections, brittle cohesion: the newcomer arrives after installation, unbonded, and
-// holds only mu F_n of its share; the more heavily pressed donor is left above its limit.
+// their normal force and none of their shear; the donors keep less strength, and none may be
+// left holding more shear than its limit. (1) Frictional: the donors must be capped at mu
+// times their new normal force. (2) Brittle cohesion: the newcomer arrives after
+// installation, unbonded; both bonded donors are left above their limits, and break.
 static void donors_are_left_within_their_limits_when_a_newcomer_arrives() {
     for (int scenario = 0; scenario < 2; ++scenario) {
         const bool brittle = scenario == 1;
         const InterfaceParameters p = brittle ? InterfaceParameters{2.0e8, 9.0e7, 0.5, 1.0e4, true}
                                               : InterfaceParameters{2.0e8, 9.0e7, 0.6, 0.0};
         Corrections c;
-        c.shear_force_compensation = brittle;
         Scene s(p, c, 1.0);
         const double rest = 0.15 + 0.5 - 0.05;
         // The donors end the shear step at x = 1 and 3, the newcomer arrives at x = 2.
@@ -460,15 +458,12 @@ static void donors_are_left_within_their_limits_when_a_newcomer_arrives() {
             CHECK_VEC_NEAR(s.last.rock_force[2], xy(0.0, newcomer), 1e-9);
         } else {
             // At 1 m^2: donors 30 and 10 kN, shear 24.75 and 14.85 kN (cohesion 10 kN each).
-            // The newcomer holds 0.5 * 13.3 kN of its third of 39.6 kN; the donors give that.
-            const double held = 0.5 * newcomer, keep = 1.0 - held / 3.96e4;
-            const double first_limit = 0.5 * 2.0e4 + 1.0e4;  // 20 kN < 24.75 keep = 20.6 kN
-            CHECK(2.475e4 * keep > first_limit);
-            // Pushed past its bonded limit, the first donor's brittle bond breaks: friction
-            // alone, 0.5 * 20 kN.
+            // After the newcomer's third: 20 and 6.67 kN, limits 20 and 13.3 kN, both below
+            // the shear the donors keep: both brittle bonds break, friction alone remains.
+            CHECK(2.475e4 > 0.5 * 2.0e4 + 1.0e4 && 1.485e4 > 0.5 * 2.0e4 / 3.0 + 1.0e4);
             CHECK_VEC_NEAR(s.last.rock_force[0], xy(-0.5 * 2.0e4, 2.0e4), 1e-9);
-            CHECK_VEC_NEAR(s.last.rock_force[1], xy(-1.485e4 * keep, 2.0e4 / 3.0), 1e-9);
-            CHECK_VEC_NEAR(s.last.rock_force[2], xy(-held, newcomer), 1e-9);
+            CHECK_VEC_NEAR(s.last.rock_force[1], xy(-0.5 * 2.0e4 / 3.0, 2.0e4 / 3.0), 1e-9);
+            CHECK_VEC_NEAR(s.last.rock_force[2], xy(0.0, newcomer), 1e-9);
         }
         for (auto& kv : s.system.contacts()) {
             const ContactForce& f = kv.second.force;

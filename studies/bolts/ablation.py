@@ -1,6 +1,6 @@
 """PIM corrections, one at a time: what error does each remove?
 
-Method. Three verification cases, each run with all six corrections on, with each one alone
+Method. Three verification cases, each run with all five corrections on, with each one alone
 switched off (the others on), and with all off (the plain smooth joint); seed 1:
   * boundary_shear: the interface direct-shear test read from the boundary
     (yade_scripts/bolts/interface_shear.py: platen force over W t, applied normal stress,

@@ -14,8 +14,8 @@ Three mean particle diameters 2x apart (0.2, 0.1, 0.05 m: L/d = 10, 20, 40; t = 
 packing seeds each, and three sets of PIM corrections: all on; all off (the plain smooth
 joint, areas pi min(R, r)^2); all on but surplus force recapture (``no_recapture``: once a
 contact slips, its excess is lost, as the closed form's plastic interface does; with no
-contact arriving or ending, which the runs check, shear compensation and normal
-redistribution have nothing to act on, so this isolates recapture).
+contact arriving or ending, which the runs check, normal redistribution has nothing to
+act on, so this isolates recapture).
 
 Measured per run from YADE's bodies and bonds (not from the law's bookkeeping): the head
 load (the force on the pulled ball; the held rows' reaction as a check), the head

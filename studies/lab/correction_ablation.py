@@ -1,15 +1,15 @@
-"""Each PIM correction's effect on the lab tests (issue 11 item 5: a case where shear force
-compensation matters, or its absence shown in one more place).
+"""Each PIM correction's effect on the lab tests (issue 11 item 5).
 
 Why these cases. The interface ablation (studies/bolts/ablation.py) found no measurable
-effect of shear force compensation: it acts only where a contact arrives while the
-interface sticks, and in those cases contacts arrive while the interface slips. In the
+effect of shear force compensation, so the lab tests were where it could act: in the
 direct shear test the bolt bends across the joint and presses into rock it did not touch
-before, while most of the interface still sticks; in the pull-out the bolt slides
-through its own contacts. So the lab tests are where compensation could act.
+before, while most of the interface still sticks. It did not act there either (no change
+in the pull-out, +0.44% on the shear's peak against a time-step noise of 0.77%, commit
+c616fc4), and it is no longer a correction (engines/include/pim/corrections.hpp says
+why). The five that remain are ablated here.
 
 Method. The fitted base case of each test (data/fitted/<test>.json; packing seed 1, the
-study settings of studies/lab/pullout.py and shear.py), run with all six corrections on
+study settings of studies/lab/pullout.py and shear.py), run with all five corrections on
 (``none`` off), with each correction alone off (the others on), and with all on at a 10%
 smaller time step (timestep_safety x0.9: a perturbation with no physical content, the
 noise floor). Read from the boundary: the peak (kN per m of thickness) and the

@@ -234,15 +234,15 @@ def test_lab_ablation_counts_a_change_beyond_the_time_step_noise_only(lab_ablati
     rows = pd.DataFrame([
         ("shear", "none", 40.0, 15.0), ("shear", "timestep_0.9", 40.2, 15.0),
         # 0.75% on the peak: below twice the noise (2 x 0.5%): not measurable
-        ("shear", "shear_force_compensation", 40.3, 15.0),
+        ("shear", "surplus_force_recapture", 40.3, 15.0),
         # 2% on the displacement: measurable
         ("shear", "area_equalization", 40.0, 15.3),
         ("pullout", "none", 138.0, 4.0)],
         columns=["test", "corrections_off", "peak_kN_per_m", "disp_at_peak_mm"])
     t = lab_ablation.changes(rows).set_index(["test", "corrections_off"])
-    assert t.loc[("shear", "shear_force_compensation"), "peak_change"] == \
+    assert t.loc[("shear", "surplus_force_recapture"), "peak_change"] == \
         pytest.approx(0.0075)
-    assert not t.loc[("shear", "shear_force_compensation"), "measurable"]
+    assert not t.loc[("shear", "surplus_force_recapture"), "measurable"]
     assert t.loc[("shear", "area_equalization"), "measurable"]
     assert not t.loc[("shear", "none"), "measurable"]
     assert not t.loc[("shear", "timestep_0.9"), "measurable"]

@@ -71,13 +71,13 @@ class InterfaceParameters:
 @dataclass(frozen=True)
 class Corrections:
     """The PIM corrections, each switchable alone (see engines/include/pim/corrections.hpp
-    for what error each corrects). ``Corrections.none()`` is the plain smooth-joint law."""
+    for what error each corrects). ``Corrections.none()`` is the plain smooth-joint law.
+    The paper's shear force compensation is not among them: corrections.hpp says why."""
 
     area_equalization: bool = True
     normal_stiffness_adjustment: bool = True
     shear_stiffness_adjustment: bool = True
     surplus_force_recapture: bool = True
-    shear_force_compensation: bool = True
     normal_force_redistribution: bool = True
 
     @classmethod

@@ -158,7 +158,7 @@ METHODS = {
     BoltMethod.PIM: MethodInfo(
         "a", "PIM, corrections on (this package's model)",
         models="bolt balls laid over the rock, nothing removed; bolt-rock contacts resolved "
-               "on the bolt surface (smooth joint) by the C++ law with the six corrections: "
+               "on the bolt surface (smooth joint) by the C++ law with the five corrections: "
                "the contact areas sum to the interface's real area, stiffness and forces "
                "redistributed so the interface behaves as its parameters say whatever the "
                "particle size and arrangement",
@@ -175,8 +175,8 @@ METHODS = {
         models="as (a): the same engine, contact geometry and law, Corrections.none()",
         ignores="what the corrections correct: each contact's area is the smooth joint's "
                 "pi min(R1, R2)^2 (the areas need not sum to the interface's), no stiffness "
-                "adjustment, a contact's force is lost when it ends or slips, no shear "
-                "compensation or normal redistribution; and all that (a) ignores",
+                "adjustment, a contact's force is lost when it ends or slips, no normal "
+                "redistribution; and all that (a) ignores",
         rock_law="CPM", free_parameters=_FREE,
         parameter_meaning="as (a)", jacobian_guess=_SMOOTH_JACOBIAN,
         start_note=_START_PER_AREA),

@@ -1,8 +1,8 @@
 """Non-uniform normal load on a bolt interface: a bonded block pressed on a fixed, straight
 bolt by a normal stress that varies linearly along it, then slid a few particle diameters
 along it across a joint of the bolt, so that contacts end on one bar and arrive on the other
-under load (the case that exercises shear force compensation and normal force
-redistribution: in the uniform tests the contacts never change).
+under load (the case that exercises normal force redistribution, and exercised shear force
+compensation while it was a correction: in the uniform tests the contacts never change).
 
 Scene (the slab convention of common/conventions.py; x along the bolt)
   * The bolt: two straight bars laid end to end along y = 0, fixed, meeting at the joint

@@ -68,7 +68,7 @@ Read-outs (``summarize``), against GroutedBolt of the as-built EA, L, k_s, tau_m
     (interface_coverage), the head stiffness of the bolt on springs k_s A at the contacts
     as laid, rock rigid (layout_head_stiffness_over_analytic: what the closed form becomes
     for this contact layout), the largest open and slipping area fractions, and how many
-    contacts arrived or ended during the pull (recapture, compensation and redistribution
+    contacts arrived or ended during the pull (recapture and redistribution
     act only on slipping, arriving and ending contacts).
 """
 from __future__ import annotations

@@ -71,28 +71,18 @@ inline const CorrectionStep kCorrectionSteps[] = {
      [](SideStep& s, const Corrections&) {
          recapture_surplus(s.view, s.surplus, *s.ended, *s.params);
      }},
-    // 5a. normal force redistribution to new contacts (before 4: a new contact's shear
-    //     strength depends on the normal force it takes)
+    // (4. shear force compensation: not a correction here, corrections.hpp says why)
+    // 5a. normal force redistribution to new contacts
     {"normal_force_redistribution (new contacts)", Stage::suffix,
      [](const Corrections& c) { return c.normal_force_redistribution; },
-     [](SideStep& s, const Corrections&) {
-         share_with_new_contacts(s.view, false, true, *s.params);
-     }},
-    // 4. shear force compensation
-    {"shear_force_compensation", Stage::suffix,
-     [](const Corrections& c) { return c.shear_force_compensation; },
-     [](SideStep& s, const Corrections&) {
-         share_with_new_contacts(s.view, true, false, *s.params);
-     }},
+     [](SideStep& s, const Corrections&) { share_normal_with_new_contacts(s.view); }},
     // 5b. normal force redistribution from ended contacts
     {"normal_force_redistribution (ended contacts)", Stage::suffix,
      [](const Corrections& c) { return c.normal_force_redistribution; },
      [](SideStep& s, const Corrections&) { redistribute_ended_normal_forces(s.view, *s.ended); }},
     // closing: the Coulomb limits again, after force moved between contacts
     {"coulomb_recheck", Stage::suffix,
-     [](const Corrections& c) {
-         return c.shear_force_compensation || c.normal_force_redistribution;
-     },
+     [](const Corrections& c) { return c.normal_force_redistribution; },
      [](SideStep& s, const Corrections&) { recheck_coulomb_limits(s); }},
 };
 

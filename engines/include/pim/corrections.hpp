@@ -152,55 +152,43 @@ inline NeighbourPair established_neighbours(const std::vector<SideContact>& side
     return {nearest(side, left_from, -1, established), nearest(side, right_from, +1, established)};
 }
 
-// 4. Shear force compensation.
-// Error corrected: a particle that reaches a loaded interface (or touches it again) starts
-// at zero shear force, so each arrival drops the interface's shear resistance and the
-// neighbours must slip further to pick the load up again: stick-slip noise that grows as
-// particles get smaller. A new contact takes its area's share of the shear force of its
-// two nearest established neighbours, A_new / (A_new + A_neighbours), and they keep the
-// rest, each in proportion to its own force (so none changes sign): the side's total
-// shear force is unchanged by the arrival.
-// 5. Normal force redistribution (the same for the normal force).
+// 4. Shear force compensation: the paper's fourth correction is not one here. Its error is
+// a contact that restarts at zero shear force while its particle is still loaded. In PFC a
+// contact is a ball-ball pair, so a rock particle sliding along the bolt ends its contact
+// with one bolt ball and starts a new one, at zero shear force, with the next. Here a
+// contact is a rock particle against the whole bolt face (interface_system.hpp keys it by
+// bolt and particle), so a particle keeps its contact, and its force, along the bolt; the
+// force of a contact that does end goes to its neighbours (3, surplus force recapture). A
+// particle that truly arrives adds a contact at zero force and leaves the face's total
+// unchanged. Measured while it was a switch (commit c616fc4: results/lab/
+// correction_ablation.csv and the interface ablation there): no effect above the time-step
+// noise in any of 5 cases, none at all in the pull-out (no contact arrives while the
+// interface is loaded), +0.44% on the direct shear's peak against a noise of 0.77%.
+// 5. Normal force redistribution.
 // Error corrected: a new contact carries no normal force while its neighbours carry its
 // share of the normal load, so normal stress, and with it frictional strength, is uneven
-// along the interface; a contact that ends drops its normal load onto nobody. New
-// contacts take their share of the neighbours' normal force as above, and the normal
-// force of an ended contact goes to its two nearest neighbours by area.
-inline void share_with_new_contacts(std::vector<SideContact>& side, bool shear, bool normal,
-                                    const InterfaceParameters& p) {
+// along the interface; a contact that ends drops its normal load onto nobody. A new
+// contact takes its area's share of the normal force of its two nearest established
+// neighbours, A_new / (A_new + A_neighbours), and they keep the rest, each scaled alike;
+// the normal force of an ended contact goes to its two nearest neighbours by area.
+inline void share_normal_with_new_contacts(std::vector<SideContact>& side) {
     for (std::size_t k = 0; k < side.size(); ++k) {
         SideContact& c = side[k];
         if (!c.is_new || c.area <= 0.0) continue;
         const NeighbourPair nb =
             established_neighbours(side, static_cast<long>(k) - 1, static_cast<long>(k) + 1);
         double donor_area = 0.0, donor_normal = 0.0;
-        Vec3 donor_shear;
         for (long d : {nb.left, nb.right}) {
             if (d < 0) continue;
             donor_area += side[d].area;
             donor_normal += side[d].force->normal_force;
-            donor_shear += in_plane(side[d].force->shear_force, c.normal);
         }
-        if (donor_area <= 0.0) continue;
+        if (donor_area <= 0.0 || donor_normal <= 0.0) continue;
         const double share = c.area / (c.area + donor_area);
-        auto scale_donors = [&](auto apply) {
-            for (long d : {nb.left, nb.right})
-                if (d >= 0) apply(*side[d].force);
-        };
-        if (normal && donor_normal > 0.0) {
-            c.force->normal_force += share * donor_normal;
-            c.force->gap = 0.0;
-            scale_donors([&](ContactForce& f) { f.normal_force *= 1.0 - share; });
-        }
-        if (shear && norm(donor_shear) > 0.0) {
-            c.force->shear_force += share * donor_shear;
-            // What the new contact cannot hold under its own limit stays with the donors.
-            const Vec3 excess =
-                apply_coulomb_limit(*c.force, shear_strength(p, *c.force, c.area));
-            const double kept = norm(excess) / norm(share * donor_shear);
-            const double given = share * (1.0 - kept);
-            scale_donors([&](ContactForce& f) { f.shear_force = (1.0 - given) * f.shear_force; });
-        }
+        c.force->normal_force += share * donor_normal;
+        c.force->gap = 0.0;
+        for (long d : {nb.left, nb.right})
+            if (d >= 0) side[d].force->normal_force *= 1.0 - share;
     }
 }
 

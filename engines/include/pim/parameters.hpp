@@ -50,11 +50,11 @@ struct Corrections {
     bool normal_stiffness_adjustment = true;
     bool shear_stiffness_adjustment = true;
     bool surplus_force_recapture = true;
-    bool shear_force_compensation = true;
     bool normal_force_redistribution = true;
+    // The paper's fourth, shear force compensation, is not here: corrections.hpp says why.
 
     static Corrections none() {
-        return {false, false, false, false, false, false};
+        return {false, false, false, false, false};
     }
 };
 
