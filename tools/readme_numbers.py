@@ -877,7 +877,7 @@ def tunnel_bolt_limit() -> str:
     import json
     from yade_scripts.tunnel.study import case_wall
     t = pd.read_csv(REPO / "results" / "tunnel" / "rigid_bolt_probe.csv")
-    # The light rigid bolt (studies/tunnel/rigid_bolt_light_probe.py) in the same columns.
+    # The light rigid bolt (studies/tunnel/rigid_bolt_light_probe.py at 49bfa26) in the same columns.
     for model, folder in (("rigid, light", "rigid_bolt_light"),
                           ("rigid, light x1/4", "rigid_bolt_light_quarter")):
         for f in sorted((REPO / "results" / "tunnel" / folder).glob("rigid_*.json")):

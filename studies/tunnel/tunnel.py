@@ -26,14 +26,16 @@ Method.
   Stage 3, bolts: 7 radial bolts, 8 m, 0.3 m balls (Table 2 body and interface), spread
   evenly over the crown and sidewalls from -15 to 195 deg whatever their number, laid from
   the wall into the rock, coupled by the PIM; a 2D bolt stands for a row of bolts at 1 m
-  out-of-plane spacing (the paper's reading). Time step: the bolt's contact stiffness is
-  capped at 1.6e10 N/m per metre of thickness and its balls mass-scaled to run at the
-  rock's step, weightless; the bolt stiffness (cap x1/3, x3) and bolt mass (factor 1/4, 4)
-  studies show what this does (yade_scripts/tunnel/bolting.py).
+  out-of-plane spacing (the paper's reading). Time step: each bolt is one rigid clump of
+  its balls (Table 2's bolt is too stiff for any step near the rock's, and axially close to
+  rigid), as light as its interface allows at the rock's step, weightless; the bolt mass
+  study (factor 1/4 at half the step, 4) shows what the mass does, and the bolt stiffness
+  study runs the chain of bonded balls with its stiffness capped (1/3, 1, 3, 9 times
+  1.6e10 N/m per m) instead (yade_scripts/tunnel/bolting.py).
   Release to lambda = 1, then cycled until the section settles (the same criterion and
   budget for every case, yade_scripts/tunnel/settling.py): the rock mass's
   unbalanced-force ratio below 1e-3, the wall's speed (sector medians every 15 deg,
-  detached grains left out, over 2.5 s) below 0.5 mm/s, and the bolt balls' ratio below
+  detached grains left out, over 2.5 s) below 0.5 mm/s, and the bolts' ratio below
   1e-3; a case that has not settled after 20,000 steps (25 s) is measured there and
   reported as still moving, with its wall speed.
 Measured: inward displacement of the perimeter particles against angle (max, mean,
@@ -44,8 +46,8 @@ Studies (one yade-batch table each, studies/tunnel/<study>.table): support (none
   see the bolts act on a wall that settles),
   bolt length 6-14 m, number 7-13, overburden 70-120 m (bolted and unsupported),
   interface friction 0.5-1.83, normal stiffness 1e8-9e9 N/m^3, shear stiffness 1e7-9e7
-  N/m^3, lambda_install 0-0.9; the two time-step means, bolt stiffness cap and bolt
-  mass factor; the release rate (12 and 24 s per unit lambda: quasi-static?); the
+  N/m^3, lambda_install 0-0.9; the time-step means: the bolt mass factor, and the
+  bonded bolt's stiffness cap; the release rate (12 and 24 s per unit lambda: quasi-static?); the
   resolution (1.9 m and 1 m particles, about 11,000 and 44,000). The basic and unsupported cases and each study's lowest and highest value
   run at seeds 1-3.
 
@@ -159,7 +161,7 @@ def main(argv):
                                   overburden_m=86.0, mu=0.83, kn=2e8, ks=9e7,
                                   lambda_install=0.3, seed=1, bolt_mass_factor=1.0,
                                   bolt_stiffness_cap=1.6e10, release_time_s=12.0,
-                                  mean_diameter_m=0.0, noTableOk=False)
+                                  mean_diameter_m=0.0, bolt_model="rigid", noTableOk=False)
         from yade.params import table as p
         run_row({c: getattr(p, c) for c in study.COLUMNS}, vtk="--vtk" in argv)
         return

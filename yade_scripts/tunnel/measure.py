@@ -126,13 +126,13 @@ def measure(case, ground, opening, system, cracks) -> dict:
     bolts = []
     if system is not None:
         for k, (bolt, angle) in enumerate(zip(system.bolts, system.angles_deg)):
-            s, tension = bolting.axial_forces(bolt)
+            s, tension = bolting.axial_forces(system, k)
             slip = bolting.interface_slip(system, k)
             bolts.append({"angle_deg": angle, "s_m": s, "tension_N": tension,
                           "interface_net_axial_N": interface_net_axial_N(system, k),
                           "slip_s_m": slip["s_m"], "slip_m": slip["slip_m"],
                           "max_tension_N": float(tension.max()) if tension.size else 0.0,
-                          "broken_bonds": int(np.sum(tension == 0.0))})
+                          "broken_bonds": bolting.broken_bonds(system, k)})
     max_bolt = max((b["max_tension_N"] for b in bolts), default=0.0)
     c = np.asarray(opening.centre)
     now = np.array([[O.bodies[int(i)].state.pos[0], O.bodies[int(i)].state.pos[1]]
@@ -175,7 +175,11 @@ def measure(case, ground, opening, system, cracks) -> dict:
         "fallen_particles": int(fallen.sum()),
         "crown_fallen_particles": int(np.sum(fallen & (np.abs(((a_all - 90.0 + 180.0) % 360.0)
                                                               - 180.0) <= WINDOW_DEG))),
+        "bolt_model": pattern.model if pattern is not None else "",
         "bolt_density_scale": system.density_scale if system is not None else float("nan"),
+        "bolt_mass_kg": (float(np.mean([system.bolt_mass_kg(k)
+                                        for k in range(len(system.bolts))]))
+                         if system is not None else float("nan")),
         "out_of_plane_spacing_m": (pattern.out_of_plane_spacing_m if pattern is not None
                                    else float("nan")),
         "dt_s": O.dt,
@@ -211,10 +215,10 @@ def write_vtk(prefix, opening, system):
         "damage": damage / np.maximum(count, 1)})
     if system is not None:
         lines, force = [], []
-        for bolt in system.bolts:
+        for k, bolt in enumerate(system.bolts):
             pts = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]]
                             for i in bolt.ball_ids])
-            _, t = bolting.axial_forces(bolt)
+            _, t = bolting.axial_forces(system, k)
             lines.append(pts)
             # a ball's force: the mean of its bonds'
             per_ball = np.zeros(len(pts))

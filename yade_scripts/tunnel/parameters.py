@@ -52,6 +52,18 @@ N, still 20 times a 25 mm steel bar per metre), each 0.3 m ball weighs about 8e5
 50 rock particles) and the bolts swing in 0.4 s. The bolt stiffness study (cap x1/3, x3) shows what the cap does."""
 
 
+BOLT_MODELS = ("rigid", "bonded")
+"""How a bolt's body is modelled (``BoltPattern.model``; ``bolting`` module docstring).
+rigid (the default): each bolt one rigid clump of its balls, as light as its interface
+allows at the rock's time step. bonded: the chain of bonded balls, its contact stiffness
+capped (BOLT_STIFFNESS_CAP_N_PER_M) and its balls' mass scaled to run at the rock's step.
+Why rigid: Table 2's bolt is about 1,500 times stiffer axially than the cap; in the
+bonded model the crown kept moving as the cap rose, and the trend was the mass that comes
+with it (at one mass, x3 the cap moved the crown by 1.3%), which a rigid bolt at its
+interface-limited mass does not carry (results/tunnel/README.md, "The bolt's stiffness,
+its mass, and the rigid limit")."""
+
+
 def _table2(group: str, name: str) -> float:
     return tunnel_parameters()[(group, name)]
 
@@ -116,10 +128,14 @@ class BoltPattern:
         bolt_density_factor (-) (the check that the scaling does not change the answer).
     start_offset_m (m): depth of a bolt's inner end behind the tunnel wall (0: at the
         wall; negative would start it inside the opening, which is refused).
-    axial_stiffness_cap_N_per_m (N/m per m of slab thickness): the time-step means
-        (``bolting``): the bolt's ball-to-ball contact stiffness in the slab is capped at
-        this value times the slab thickness, all four body stiffnesses scaled together
-        (None: Table 2's as they are).
+    axial_stiffness_cap_N_per_m (N/m per m of slab thickness): the bonded model's
+        time-step means (``bolting``): the bolt's ball-to-ball contact stiffness in the slab
+        is capped at this value times the slab thickness, all four body stiffnesses scaled
+        together (None: Table 2's as they are).
+    model: "rigid" or "bonded" (BOLT_MODELS). bolt_density_scale and
+        axial_stiffness_cap_N_per_m act on the bonded model only; bolt_density_factor on
+        both: the rigid bolt's mass is that factor times the lightest its interface allows
+        at the rock's step (below 1, the bolt sets a smaller step).
     """
     count: int = int(_table2("bolts_basic", "count"))
     length_m: float = _table2("bolts_basic", "length")
@@ -134,8 +150,12 @@ class BoltPattern:
     bolt_density_factor: float = 1.0
     start_offset_m: float = 0.0
     axial_stiffness_cap_N_per_m: float | None = BOLT_STIFFNESS_CAP_N_PER_M
+    model: str = BOLT_MODELS[0]
 
     def __post_init__(self):
+        if self.model not in BOLT_MODELS:
+            raise ValueError(f"model must be one of {BOLT_MODELS} (the bolt body), got "
+                             f"{self.model!r}")
         if isinstance(self.count, bool) or not isinstance(self.count, int) or self.count < 1:
             raise ValueError(f"count must be a positive integer (bolts), got {self.count!r}")
         require_positive("length_m", self.length_m, "m")

@@ -126,8 +126,7 @@ def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None
             grc.append(_grc_point(case, opening, eq))
     excavation.release(opening, 1.0, ctl.release_time_per_unit_s, ctl.record_every_steps,
                        watch, progress, "stage 3 release to 1", on_record)
-    bolt_ids = (np.array([i for b in system.bolts for i in b.ball_ids], dtype=np.int64)
-                if system is not None else None)
+    bolt_ids = system.moving_ids if system is not None else None
     final = settling.run_to_settled(ctl.final_equilibrium, opening, g.mean_diameter_m, moving,
                                     bolt_ids=bolt_ids, watch=watch, progress=progress)
     if case.hydrostatic_stress_Pa is not None:

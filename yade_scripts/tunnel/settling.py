@@ -16,9 +16,10 @@ the wall:
       ``PROFILE_STEP_DEG`` intervals around it (``wall``'s sector medians, grains
       detached from the wall's geometry left out, so one falling grain does not keep a
       wall "moving"),
-    * with bolts, the bolt balls' unbalanced-force ratio is at most
-      ``max_unbalanced_ratio`` (-) (a mass-scaled bolt still accelerating carries no
-      static axial force);
+    * with bolts, the bolts' unbalanced-force ratio is at most ``max_unbalanced_ratio``
+      (-), over the bodies that move them (``bolting.BoltSystem.moving_ids``: the rigid
+      bolts' clumps, or the bonded balls; a bolt still accelerating carries no static
+      axial force);
   or, at ``max_steps``, not settled: the state is measured there and reported as still
   moving, with its wall speed. Every case gets the same budget, so supported and
   unsupported cases that do not settle are compared after the same cycling.

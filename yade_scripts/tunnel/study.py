@@ -5,8 +5,9 @@ A row of a study table (studies/tunnel/*.table, read by yade-batch) names its st
 gives every parameter of the case; the case's name is made from its parameters, so a
 case shared by several studies (the basic case is in all of them) runs once:
   study support n_bolts length_m overburden_m mu kn ks lambda_install seed bolt_mass_factor
-  bolt_stiffness_cap release_time_s mean_diameter_m
-(mean_diameter_m 0: the calibrated material's particle size.)
+  bolt_stiffness_cap release_time_s mean_diameter_m bolt_model
+(mean_diameter_m 0: the calibrated material's particle size; bolt_model 'rigid' or
+'bonded', ``parameters.BOLT_MODELS``; bolt_stiffness_cap acts on bonded bolts only.)
 Stored per case (results/tunnel/cases/<name>.json, small, committed): summary, stages,
 ground record, perimeter displacement, release curve, bolts (axial force, slip), crack
 counts and ring profile, provenance; heavy arrays (displacement field, crack positions)
@@ -21,15 +22,15 @@ import numpy as np
 
 from ..common.atomic_write import save_npz, write_json
 from ..common.provenance import REPO, provenance
-from .parameters import (BOLT_STIFFNESS_CAP_N_PER_M, BoltPattern, StageControl, TunnelCase,
-                         TunnelGeometry)
+from .parameters import (BOLT_MODELS, BOLT_STIFFNESS_CAP_N_PER_M, BoltPattern, StageControl,
+                         TunnelCase, TunnelGeometry)
 
 OUT = REPO / "results" / "tunnel"
 CASES_DIR = OUT / "cases"
 RAW_DIR = OUT / "raw"
 COLUMNS = ["study", "support", "n_bolts", "length_m", "overburden_m", "mu", "kn", "ks",
            "lambda_install", "seed", "bolt_mass_factor", "bolt_stiffness_cap",
-           "release_time_s", "mean_diameter_m"]
+           "release_time_s", "mean_diameter_m", "bolt_model"]
 DEFAULT_RELEASE_TIME_S = StageControl().release_time_per_unit_s
 SUMMARY_COLUMNS = ["study", "case", "support", "n_bolts", "length_m", "overburden_m", "mu",
                    "kn", "ks", "lambda_install", "seed", "max_inward_m", "mean_inward_m",
@@ -37,7 +38,7 @@ SUMMARY_COLUMNS = ["study", "case", "support", "n_bolts", "length_m", "overburde
                    "wall_s"]
 EXTRA_COLUMNS = ["sidewall_inward_m", "invert_inward_m", "cracks_tensile", "cracks_shear",
                  "cracked_radius_m", "fallen_particles", "crown_fallen_particles",
-                 "bolt_mass_factor", "bolt_stiffness_cap", "release_time_s",
+                 "bolt_model", "bolt_mass_factor", "bolt_stiffness_cap", "release_time_s",
                  "final_unbalanced_ratio", "final_bolt_unbalanced_ratio",
                  "final_wall_speed_m_per_s", "final_settled", "final_steps",
                  "max_wall_inward_m", "crown_wall_m", "sidewall_wall_m",
@@ -52,10 +53,13 @@ def case_name(row: dict) -> str:
     else:
         base = (f"bolts{int(row['n_bolts'])}_L{row['length_m']:g}_ob{row['overburden_m']:g}"
                 f"_mu{row['mu']:g}_kn{row['kn']:g}_ks{row['ks']:g}_lam{row['lambda_install']:g}")
+        model = row.get("bolt_model", BOLT_MODELS[0])
+        if model != BOLT_MODELS[0]:
+            base += f"_{model}"
         if float(row.get("bolt_mass_factor", 1.0)) != 1.0:
             base += f"_mass{float(row['bolt_mass_factor']):g}"
-        if float(row.get("bolt_stiffness_cap", BOLT_STIFFNESS_CAP_N_PER_M)) != \
-                BOLT_STIFFNESS_CAP_N_PER_M:
+        if model == "bonded" and float(row.get("bolt_stiffness_cap", BOLT_STIFFNESS_CAP_N_PER_M)) \
+                != BOLT_STIFFNESS_CAP_N_PER_M:
             base += f"_cap{float(row['bolt_stiffness_cap']):g}"
     if float(row.get("release_time_s", DEFAULT_RELEASE_TIME_S)) != DEFAULT_RELEASE_TIME_S:
         base += f"_rel{float(row['release_time_s']):g}"
@@ -86,7 +90,8 @@ def case_from_row(row: dict, control: StageControl | None = None, **geometry) ->
         bolts = BoltPattern(count=int(row["n_bolts"]), length_m=float(row["length_m"]),
                             lambda_install=float(row["lambda_install"]), interface=interface)
         bolts = dataclasses.replace(
-            bolts, bolt_density_factor=float(row.get("bolt_mass_factor", 1.0)),
+            bolts, model=row.get("bolt_model", BOLT_MODELS[0]),
+            bolt_density_factor=float(row.get("bolt_mass_factor", 1.0)),
             axial_stiffness_cap_N_per_m=float(row.get("bolt_stiffness_cap",
                                                       BOLT_STIFFNESS_CAP_N_PER_M)))
     elif row["support"] != "none":

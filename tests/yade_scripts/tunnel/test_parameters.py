@@ -17,6 +17,7 @@ from yade_scripts.tunnel.parameters import (BoltPattern, TunnelCase, TunnelGeome
     (dict(count=0), "count"),
     (dict(length_m=0.4), "length_m"),
     (dict(axial_stiffness_cap_N_per_m=-1.0), "axial_stiffness_cap_N_per_m.*N/m"),
+    (dict(model="elastic"), "model.*rigid.*bonded"),
 ])
 def test_bad_bolt_pattern(kwargs, words):
     with pytest.raises(ValueError, match=words):
@@ -85,3 +86,23 @@ def test_case_name_must_be_file_safe_and_hydrostatic_stress_positive():
     c = TunnelCase()
     assert c.hydrostatic_for_overburden() == pytest.approx(2600 * 9.81 * 96.0)
     assert math.isclose(c.centre_depth_m(), 96.0)
+
+
+def test_a_row_names_its_bolt_model_and_builds_it():
+    """The rigid model is the default and keeps the row's name; a bonded row is named by
+    its model and its cap, which a rigid row does not use (studies/tunnel/*.table)."""
+    from yade_scripts.tunnel import study
+    row = next(r for r in study.read_table(study.REPO / "studies" / "tunnel" / "support.table")
+               if r["support"] == "bolts")
+    assert row["bolt_model"] == "rigid"
+    assert study.case_from_row(row).bolts.model == "rigid"
+    rigid_name = study.case_name(row)
+    assert "rigid" not in rigid_name and "cap" not in rigid_name
+    assert study.case_name(dict(row, bolt_stiffness_cap=5e10)) == rigid_name
+    bonded = dict(row, bolt_model="bonded", bolt_stiffness_cap=5e10)
+    assert study.case_from_row(bonded).bolts.model == "bonded"
+    assert study.case_name(bonded).endswith("_bonded_cap5e10_s1")
+    tables = sorted(t for t in (study.REPO / "studies" / "tunnel").glob("*.table")
+                    if t.name != "grc_check.table")  # unsupported: a table of its own
+    models = {r["bolt_model"] for t in tables for r in study.read_table(t)}
+    assert models == {"rigid", "bonded"}
