@@ -988,6 +988,41 @@ def ductility_probe() -> str:
     return out
 
 
+def result_status() -> str:
+    """Which stored results the code as it is would remake the same (tools/stale.py's rule),
+    per results folder: every committed result file with provenance."""
+    import subprocess
+    from collections import Counter, defaultdict
+    sys.path.insert(0, str(REPO / "tools"))
+    from stale import reason_for
+    files = subprocess.run(["git", "ls-files", "results/*.json", "data/fitted/methods/*.json"],
+                           cwd=REPO, capture_output=True, text=True).stdout.split()
+    groups = defaultdict(lambda: [0, Counter()])
+    for f in files:
+        parts = Path(f).parts
+        key = "/".join(parts[:3] if len(parts) > 3 else parts[:-1])
+        reason = reason_for(REPO / f)
+        groups[key][0] += 1
+        if reason:
+            reason = reason.split(": ", 1)[-1] if reason.startswith("run ") else reason
+            if reason.startswith("input "):
+                reason = reason[len("input "):].replace(" changed", "")
+            elif "uncommitted tree" in reason:
+                reason = "made from an uncommitted tree"
+            groups[key][1][reason] += 1
+    rows = []
+    for key in sorted(groups):
+        n, why = groups[key]
+        stale = sum(why.values())
+        top = "; ".join(f"{r} ({c})" for r, c in why.most_common(2))
+        rows.append(f"`{key}` | {n} | {n - stale} | {stale} | {top}")
+    total = sum(g[0] for g in groups.values())
+    up = total - sum(sum(g[1].values()) for g in groups.values())
+    return (_table("results | files | up to date | stale | why stale (the first input that "
+                   "changed, with its count; two commonest)", rows)
+            + f"\n\n{up} of {total} result files up to date.")
+
+
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
@@ -1004,7 +1039,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread,
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
           "specimen_size": specimen_size, "tunnel_bolt_limit": tunnel_bolt_limit,
-          "ductility_probe": ductility_probe}
+          "ductility_probe": ductility_probe, "result_status": result_status}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 
