@@ -871,94 +871,6 @@ def specimen_size() -> str:
             + "\n\n" + "; ".join(chosen) + ".")
 
 
-def tunnel_bolt_limit() -> str:
-    """The bolt stiffness series and its rigid limit (results/tunnel/rigid_bolt_probe.csv),
-    seed 1, along the release and at the final state."""
-    import json
-    from yade_scripts.tunnel.study import case_wall
-    t = pd.read_csv(REPO / "results" / "tunnel" / "rigid_bolt_probe.csv")
-    # The light rigid bolt (studies/tunnel/rigid_bolt_light_probe.py at 49bfa26) in the same columns.
-    for model, folder in (("rigid, light", "rigid_bolt_light"),
-                          ("rigid, light x1/4", "rigid_bolt_light_quarter")):
-        for f in sorted((REPO / "results" / "tunnel" / folder).glob("rigid_*.json")):
-            d = json.loads(f.read_text())
-            w = case_wall(d)
-            t = pd.concat([t, pd.DataFrame([{
-                "bolt_model": model, "cap_N_per_m_per_m": float("inf"),
-                "bolt_mass_factor": float("nan"),
-                "crown_at_0.6_m": _release_at(d, 0.6)["crown_inward_m"],
-                "crown_at_0.9_m": _release_at(d, 0.9)["crown_inward_m"],
-                "crown_at_1_m": _release_at(d, 1.0)["crown_inward_m"],
-                "mean_at_1_m": _release_at(d, 1.0)["mean_inward_m"],
-                "final_wall_max_m": w["max_wall_inward_m"], "final_crown_wall_m": w["crown_wall_m"],
-                "dt_s": d["stages"]["total"]["dt_s"], "steps": d["stages"]["total"]["steps"],
-                "wall_s": d["stages"]["total"]["wall_s"], "git_revision": d["git_revision"]}])],
-                ignore_index=True)
-    rigid = t[t.bolt_model == "rigid"]
-    ref = rigid.iloc[0] if len(rigid) else None
-    # Each cap run's bolt mass against the basic case's (its bolt density scale).
-    from yade_scripts.tunnel import study as tunnel_study
-    scale = {}
-    for row in tunnel_study.read_table(REPO / "studies" / "tunnel" / "bolt_stiffness.table"):
-        f = REPO / "results" / "tunnel" / "cases" / f"{tunnel_study.case_name(row)}.json"
-        if f.exists():
-            scale[(float(row["bolt_stiffness_cap"]), float(row["bolt_mass_factor"]))] = \
-                json.loads(f.read_text())["summary"]["bolt_density_scale"]
-    basic = scale.get((1.6e10, 1.0))
-    rows = []
-    for _, r in t.iterrows():
-        label = {"rigid": "rigid (one clump per bolt, the basic case's mass)",
-                 "rigid, light": "rigid, mass set by its interface",
-                 "rigid, light x1/4": "rigid, a quarter of that mass, half the step"}.get(
-            r["bolt_model"], f"cap {r['cap_N_per_m_per_m']:.3g} N/m per m"
-            + (f", mass factor {r['bolt_mass_factor']:.3g}" if r["bolt_mass_factor"] != 1 else ""))
-        vs = (_pct(r["crown_at_1_m"] / ref["crown_at_1_m"] - 1) if ref is not None else "-")
-        sc = scale.get((r["cap_N_per_m_per_m"], r["bolt_mass_factor"]))
-        mass = (f"{sc / basic:.3g}" if sc and basic else
-                "1" if r["bolt_model"] == "rigid" else
-                "see below" if r["bolt_model"].startswith("rigid, light") else "-")
-        rows.append(f"{label} | {mass} | {1e3 * r['crown_at_0.6_m']:.0f} | {1e3 * r['crown_at_0.9_m']:.0f} | "
-                    f"{1e3 * r['crown_at_1_m']:.0f} | {vs} | {1e3 * r['mean_at_1_m']:.0f} | "
-                    f"{r['final_wall_max_m']:.2f} | {r['final_crown_wall_m']:.2f} | {r['dt_s']:.3g} | "
-                    f"{r['steps']} | {str(r['git_revision'])[:7]}")
-    table = _table("bolt | bolt mass / basic case's | crown at lambda 0.6 (mm) | at 0.9 (mm) | at 1 (mm) | at 1 against rigid | "
-                   "mean at 1 (mm) | final wall max (m) | final crown (m) | dt (s) | steps | revision",
-                   rows)
-    # The pairs that take stiffness and mass apart, and the light bolt against no support.
-    key = {(r["bolt_model"], r["cap_N_per_m_per_m"], r["bolt_mass_factor"]): r
-           for _, r in t.iterrows()}
-    cap = lambda c, m=1.0: key.get(("cap", c, m))  # noqa: E731
-    pick = lambda model: next((r for k, r in key.items() if k[0] == model), None)  # noqa: E731
-    none = _case(_case_name_unsupported())
-    unsupported = {lam: _release_at(none, lam)["crown_inward_m"] for lam in (0.6, 0.9, 1.0)}
-    pairs = [("stiffness x3 at one mass (1.5e11 at the 5e10 cap's mass, against 5e10)",
-              cap(1.5e11, 1.0 / 3.0), cap(5e10)),
-             ("rigid against the default cap, at the basic mass", pick("rigid"), cap(1.6e10)),
-             ("mass x3 at one stiffness (1.5e11, mass factor 1 against 1/3)",
-              cap(1.5e11), cap(1.5e11, 1.0 / 3.0)),
-             ("light rigid against rigid at the basic mass", pick("rigid, light"), pick("rigid")),
-             ("a quarter of the light mass, against the light", pick("rigid, light x1/4"),
-              pick("rigid, light")),
-             ("light rigid against no support", pick("rigid, light"), unsupported),
-             ("default cap against no support", cap(1.6e10), unsupported)]
-    lines = []
-    for label, a, b in pairs:
-        if a is None or b is None:
-            continue
-        get = (lambda r, lam: r[{0.6: "crown_at_0.6_m", 0.9: "crown_at_0.9_m",
-                                 1.0: "crown_at_1_m"}[lam]] if not isinstance(r, dict) else r[lam])
-        lines.append(f"{label} | " + " | ".join(_pct(get(a, lam) / get(b, lam) - 1)
-                                                 for lam in (0.6, 0.9, 1.0)))
-    return table + "\n\n" + _table("comparison | crown change at lambda 0.6 | at 0.9 | at 1",
-                                     lines)
-
-
-def _case_name_unsupported() -> str:
-    """The unsupported case of the support study, seed 1."""
-    s = pd.read_csv(REPO / "results/tunnel/summary.csv")
-    return s[(s.study == "support") & (s.support == "none") & (s.seed == 1)].iloc[0].case
-
-
 def ductility_probe() -> str:
     """Brittle and ductile tunnel rock: biaxial peak and residual, and the 86 m closed-form
     case (results/tunnel/ductility_probe.csv)."""
@@ -1038,7 +950,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread,
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
-          "specimen_size": specimen_size, "tunnel_bolt_limit": tunnel_bolt_limit,
+          "specimen_size": specimen_size,
           "ductility_probe": ductility_probe, "result_status": result_status}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
