@@ -900,6 +900,41 @@ def ductility_probe() -> str:
     return out
 
 
+def tunnel_rerun() -> str:
+    """Each tunnel case rerun since the snapshot (results/tunnel/before_rerun.csv, made by
+    tools/snapshot_cases.py before the rerun) against its predecessor: the same row of
+    the same table, the code of the rerun (the rigid bolt; tools/stale.py: up to date)."""
+    import json
+    sys.path.insert(0, str(REPO / "tools"))
+    from snapshot_cases import case_row
+    from stale import reason_for
+    before = pd.read_csv(REPO / "results" / "tunnel" / "before_rerun.csv").set_index("case")
+    rows = []
+    for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json")):
+        if f.stem not in before.index or reason_for(f):
+            continue
+        old, new = before.loc[f.stem], case_row(json.loads(f.read_text()))
+        if old["git_revision"] == new["git_revision"]:
+            continue
+
+        def state(r):
+            return ("settled" if r["settled"] else
+                    f"moving, {1e3 * r['final_wall_speed_m_per_s']:.0f} mm/s")
+
+        def pair(key, scale=1e3, fmt=".0f"):
+            return f"{scale * old[key]:{fmt}} / {scale * new[key]:{fmt}}"
+        rows.append(f"{f.stem} | {old['bolt_model'] or '-'} / {new['bolt_model'] or '-'} | "
+                    f"{pair('crown_at_0.6_m')} | {pair('crown_at_0.9_m')} | "
+                    f"{pair('crown_at_1_m')} | {pair('max_wall_inward_m', 1.0, '.2f')} | "
+                    f"{state(old)} / {state(new)} | {pair('max_bolt_force_N', 1e-3)} | "
+                    f"{str(old['git_revision'])[:7]} / {str(new['git_revision'])[:7]}")
+    if not rows:
+        return "(no case rerun yet)"
+    return _table("case | bolt model, before / rerun | crown at lambda 0.6 (mm) | at 0.9 | at 1 | "
+                  "final wall max (m) | final state | largest bolt force (kN, slab) | revision",
+                  rows)
+
+
 def result_status() -> str:
     """Which stored results the code as it is would remake the same (tools/stale.py's rule),
     per results folder: every committed result file with provenance."""
@@ -951,7 +986,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread,
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
           "specimen_size": specimen_size,
-          "ductility_probe": ductility_probe, "result_status": result_status}
+          "ductility_probe": ductility_probe, "result_status": result_status,
+          "tunnel_rerun": tunnel_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 

@@ -1,0 +1,55 @@
+"""A snapshot of the stored tunnel cases before a rerun replaces them: one row per case
+file (results/tunnel/cases/*.json as committed), with what a rerun is compared on.
+
+    python3 tools/snapshot_cases.py results/tunnel/before_rerun.csv
+
+Why: a rerun writes each case over its predecessor, and the README compares the two
+(tools/readme_numbers.py, block tunnel_rerun). The wall is read by the code as it is
+(``study.case_wall``), from each case's stored perimeter.
+"""
+import json
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from yade_scripts.common.atomic_write import write_csv  # noqa: E402
+from yade_scripts.tunnel.study import CASES_DIR, case_wall  # noqa: E402
+
+
+def release_at(data: dict, lam: float) -> dict:
+    """The release curve's first record at or beyond lambda (-)."""
+    return next(r for r in data["release_curve"] if r["lambda"] >= lam - 1e-9)
+
+
+def case_row(data: dict) -> dict:
+    w = case_wall(data)
+    final = data["stages"]["support_and_release"]
+    s = data["summary"]
+    return {"case": data["name"], "git_revision": data.get("git_revision"),
+            "bolt_model": s.get("bolt_model", "bonded" if s.get("n_bolts") else ""),
+            **{f"crown_at_{lam:g}_m": release_at(data, lam)["crown_inward_m"]
+               for lam in (0.6, 0.9, 1.0)},
+            "mean_at_1_m": release_at(data, 1.0)["mean_inward_m"],
+            "max_wall_inward_m": w["max_wall_inward_m"], "crown_wall_m": w["crown_wall_m"],
+            "settled": w["settled"],
+            "final_wall_speed_m_per_s": final.get("final_wall_speed_m_per_s", float("nan")),
+            "max_bolt_force_N": s.get("max_bolt_force_N"),
+            "fallen_particles": s.get("fallen_particles"), "cracks": s.get("cracks"),
+            "wall_s": data["stages"]["total"]["wall_s"]}
+
+
+def main(argv) -> int:
+    if len(argv) != 1:
+        raise SystemExit(__doc__)
+    rows = [case_row(json.loads(f.read_text())) for f in sorted(CASES_DIR.glob("*.json"))]
+    write_csv(Path(argv[0]), pd.DataFrame(rows))
+    print(f"{argv[0]}: {len(rows)} cases")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
