@@ -295,16 +295,19 @@ def tunnel_key() -> str:
     """The support study's two cases (unsupported, basic bolts), seed by seed."""
     s = _summary_with_wall()
     s = s[s.study == "support"]
-    lines = ["| case | seed | wall max (mm) | crown (mm) | sidewalls (mm) | largest bolt force (kN, slab) | cracks | final state | steps | wall time (min) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| case | seed | wall max (mm) | crown (mm) | sidewalls (mm) | largest bolt force (kN, slab) | cracks | final state | steps | wall time (min) | revision |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in s.sort_values(["support", "seed"], ascending=[False, True]).itertuples():
         bolts = r.support == "bolts"
-        reached = _final_state(_case(r.case))
-        lines.append(f"| {'7 bolts, 8 m' if bolts else 'unsupported'} | {r.seed} | "
+        d = _case(r.case)
+        reached = _final_state(d)
+        # Cases before the rigid bolt landed (6c787c9) record no model: the bonded chain.
+        model = d["summary"].get("bolt_model") or "bonded"
+        lines.append(f"| {f'7 bolts, 8 m, {model}' if bolts else 'unsupported'} | {r.seed} | "
                      f"{1e3 * r.max_wall_inward_m:.0f} | {1e3 * r.crown_wall_m:.0f} | "
                      f"{1e3 * r.sidewall_wall_m:.0f} | "
                      f"{r.max_bolt_force_N / 1e3:.0f} | {r.cracks:.0f} | {reached} | "
-                     f"{r.steps:.0f} | {r.wall_s / 60:.1f} |")
+                     f"{r.steps:.0f} | {r.wall_s / 60:.1f} | {str(d.get('git_revision'))[:7]} |")
     lines.append("\nnan: every grain of that 30 deg sector counts as detached from the wall "
                  "(wall.detached, a crown that caved in).")
     lines.append("\nnan (old runs): no wall particle is left in that 30 deg sector (all fell into the "
@@ -923,7 +926,10 @@ def tunnel_rerun() -> str:
 
         def pair(key, scale=1e3, fmt=".0f"):
             return f"{scale * old[key]:{fmt}} / {scale * new[key]:{fmt}}"
-        rows.append(f"{f.stem} | {old['bolt_model'] or '-'} / {new['bolt_model'] or '-'} | "
+        def model(r):
+            m = r["bolt_model"]
+            return m if isinstance(m, str) and m else "-"
+        rows.append(f"{f.stem} | {model(old)} / {model(new)} | "
                     f"{pair('crown_at_0.6_m')} | {pair('crown_at_0.9_m')} | "
                     f"{pair('crown_at_1_m')} | {pair('max_wall_inward_m', 1.0, '.2f')} | "
                     f"{state(old)} / {state(new)} | {pair('max_bolt_force_N', 1e-3)} | "
