@@ -14,7 +14,23 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 # are small: one thread (as `yade-double -j1`). Must be set before yade is imported.
 os.environ["OMP_NUM_THREADS"] = "1"
 
+import importlib.util  # noqa: E402
+
 import pytest  # noqa: E402
+
+
+def _load_study_script(relative: str):
+    """A study script (studies/...) as a module, for the tests of its own computations."""
+    spec = importlib.util.spec_from_file_location(Path(relative).stem, REPO / relative)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="session")
+def load_study():
+    """load_study("studies/methods/pullout_methods.py"): the script as a module."""
+    return _load_study_script
 
 
 @pytest.fixture

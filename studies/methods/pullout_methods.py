@@ -275,6 +275,15 @@ def _pareto_front(points):
     return front
 
 
+def parse_run_name(name: str) -> tuple:
+    """(method, refinement, seed) of a run name METHOD_rREFINEMENT_sSEED, as make names
+    the run files (the pull-out's and the shear's)."""
+    match = re.fullmatch(r"(.+)_r([0-9.]+)_s([0-9]+)", name)
+    if not match:
+        raise SystemExit(f"run name {name!r} is not METHOD_rREFINEMENT_sSEED")
+    return BoltMethod.of(match[1]), float(match[2]), int(match[3])
+
+
 def main(argv):
     if not argv:
         raise SystemExit(__doc__)
@@ -284,10 +293,7 @@ def main(argv):
     elif command == "run":
         run_one(BoltMethod.of(argv[1]), float(argv[2]), int(argv[3]))
     elif command == "run-name":  # a run_name, as make names the run files
-        match = re.fullmatch(r"(.+)_r([0-9.]+)_s([0-9]+)", argv[1])
-        if not match:
-            raise SystemExit(f"run name {argv[1]!r} is not METHOD_rREFINEMENT_sSEED")
-        run_one(BoltMethod.of(match[1]), float(match[2]), int(match[3]))
+        run_one(*parse_run_name(argv[1]))
     elif command == "collect":
         print(collect().to_string(), flush=True)
     else:

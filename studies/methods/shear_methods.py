@@ -28,14 +28,14 @@ Run (one YADE process, one thread each):
 import dataclasses
 import json
 import os
-import re
 import sys
 
 sys.path.insert(0, os.getcwd())  # yade -x: the package is found from the repository root
 
 import pandas as pd  # noqa: E402
 
-from studies.methods.pullout_methods import PER_AREA, back_analyse, pareto_row  # noqa: E402
+from studies.methods.pullout_methods import (PER_AREA, back_analyse, pareto_row,  # noqa: E402
+                                             parse_run_name)
 from yade_scripts.bolts.methods import BoltMethod  # noqa: E402
 from yade_scripts.common.atomic_write import write_csv  # noqa: E402
 from yade_scripts.common.provenance import REPO, note_input  # noqa: E402
@@ -168,10 +168,7 @@ def main(argv):
     if command == "fit":
         print(fit(BoltMethod.of(argv[1])), flush=True)
     elif command == "run-name":  # a run_name, as make names the run files
-        match = re.fullmatch(r"(.+)_r([0-9.]+)_s([0-9]+)", argv[1])
-        if not match:
-            raise SystemExit(f"run name {argv[1]!r} is not METHOD_rREFINEMENT_sSEED")
-        run_one(BoltMethod.of(match[1]), float(match[2]), int(match[3]))
+        run_one(*parse_run_name(argv[1]))
     elif command == "collect":
         print(collect().to_string(), flush=True)
     else:

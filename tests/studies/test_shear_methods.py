@@ -1,22 +1,11 @@
 """The methods' direct shear study (studies/methods/shear_methods.py): where each method's
 fit starts, and which methods it takes."""
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
-
-REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
-def study():
-    sys.path.insert(0, str(REPO))
-    spec = importlib.util.spec_from_file_location("shear_methods",
-                                                  REPO / "studies/methods/shear_methods.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def study(load_study):
+    return load_study("studies/methods/shear_methods.py")
 
 
 def test_a_method_starts_from_the_pims_fit_over_its_measured_area(study):

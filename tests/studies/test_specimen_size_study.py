@@ -1,24 +1,13 @@
 """The specimen-size study's packing rule: a packing not at rest within the generator's cap
 is made again with a larger cap, and only a second failure stops the study."""
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
 
 from yade_scripts.rock.specimen import PackingNotConverged, SpecimenSpec
 
-REPO = Path(__file__).resolve().parents[2]
-
 
 @pytest.fixture(scope="module")
-def study():
-    sys.path.insert(0, str(REPO))
-    spec = importlib.util.spec_from_file_location("specimen_size_study",
-                                                  REPO / "studies/rock/specimen_size.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def study(load_study):
+    return load_study("studies/rock/specimen_size.py")
 
 
 def test_a_packing_not_at_rest_is_made_again_with_a_larger_cap(study, monkeypatch):

@@ -1,43 +1,30 @@
 """The study scripts' own computations that their results rest on: the methods study's
 pre-peak stiffness and Pareto front, the stability map's energy and outcome rules, the
 benchmark's bolt layouts."""
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
 
-
-def _load(relative):
-    spec = importlib.util.spec_from_file_location(Path(relative).stem, REPO / relative)
-    module = importlib.util.module_from_spec(spec)
-    sys.path.insert(0, str(REPO))
-    spec.loader.exec_module(module)
-    return module
+@pytest.fixture(scope="module")
+def methods_study(load_study):
+    return load_study("studies/methods/pullout_methods.py")
 
 
 @pytest.fixture(scope="module")
-def methods_study():
-    return _load("studies/methods/pullout_methods.py")
+def stability(load_study):
+    return load_study("studies/methods/stability.py")
 
 
 @pytest.fixture(scope="module")
-def stability():
-    return _load("studies/methods/stability.py")
+def deviation(load_study):
+    return load_study("studies/lab/table1_deviation.py")
 
 
 @pytest.fixture(scope="module")
-def deviation():
-    return _load("studies/lab/table1_deviation.py")
-
-
-@pytest.fixture(scope="module")
-def bench():
-    return _load("studies/bolts/bench_coupling.py")
+def bench(load_study):
+    return load_study("studies/bolts/bench_coupling.py")
 
 
 def test_prepeak_stiffness_is_the_slope_below_half_the_peak(methods_study):
@@ -168,8 +155,8 @@ def test_every_changed_table1_field_is_a_deviation_row(deviation):
 
 
 @pytest.fixture(scope="module")
-def scene_size():
-    return _load("studies/methods/scene_size.py")
+def scene_size(load_study):
+    return load_study("studies/methods/scene_size.py")
 
 
 def _scene_runs(peaks):
@@ -209,8 +196,8 @@ def test_scene_size_needs_the_full_block_and_a_known_domain(scene_size):
 
 
 @pytest.fixture(scope="module")
-def table1_shear():
-    return _load("studies/lab/table1_shear.py")
+def table1_shear(load_study):
+    return load_study("studies/lab/table1_shear.py")
 
 
 def test_table1_shear_reads_the_curve_at_a_displacement_and_its_work(table1_shear):
@@ -225,8 +212,8 @@ def test_table1_shear_reads_the_curve_at_a_displacement_and_its_work(table1_shea
 
 
 @pytest.fixture(scope="module")
-def lab_ablation():
-    return _load("studies/lab/correction_ablation.py")
+def lab_ablation(load_study):
+    return load_study("studies/lab/correction_ablation.py")
 
 
 def test_lab_ablation_counts_a_change_beyond_the_time_step_noise_only(lab_ablation):
