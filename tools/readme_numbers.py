@@ -426,30 +426,62 @@ def _basic_seed1(s):
     return s[(s.study == "support") & (s.support == "bolts") & (s.seed == 1)].iloc[0]
 
 
+def _bolt_model(data: dict) -> str:
+    """A case's bolt model; cases from before the rigid bolt (6c787c9) record none: the
+    bonded chain."""
+    if not data["summary"].get("n_bolts"):
+        return "-"
+    return data["summary"].get("bolt_model") or "bonded"
+
+
 def tunnel_means() -> str:
-    """The time-step means and the release rate against the basic case (seed 1): along
-    the release (crown and mean at lambda = 1) and at the final state (the wall's
-    maximum)."""
+    """The time-step means and the release rate against the basic case of the same bolt
+    model (seed 1): along the release (crown and mean at lambda = 1) and at the final
+    state (the wall's maximum). The rigid bolt's reference is the basic case; the bonded
+    chain's, the bolt_stiffness table's default cap at mass factor 1."""
+    import json
+    from yade_scripts.tunnel.study import case_wall
     s = _summary_with_wall()
-    base = _basic_seed1(s)
-    b = _case(base.case)
-    lines = ["| check | value | crown at lambda 1 (mm) | change | mean at lambda 1 (mm) | change | final wall max (mm) | change | final state | largest bolt force (kN, slab) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    checks = []
     for study, column, unit in (("bolt_mass", "bolt_mass_factor", "x"),
                                 ("bolt_stiffness", "bolt_stiffness_cap", "N/m per m"),
                                 ("release_rate", "release_time_s", "s per unit lambda")):
         for r in s[s.study == study].sort_values([column, "bolt_mass_factor"]).itertuples():
-            d = _case(r.case)
-            at, at0 = _release_at(d, 1.0), _release_at(b, 1.0)
             # A cap run at another mass factor says so (the stiffness alone, at one mass).
             extra = (f" at bolt mass factor {r.bolt_mass_factor:.3g}"
                      if study != "bolt_mass" and r.bolt_mass_factor != 1.0 else "")
-            lines.append(f"| {study} | {getattr(r, column):g} {unit}{extra} | "
-                         f"{1e3 * at['crown_inward_m']:.0f} | {_pct(at['crown_inward_m'] / at0['crown_inward_m'] - 1)} | "
-                         f"{1e3 * at['mean_inward_m']:.0f} | {_pct(at['mean_inward_m'] / at0['mean_inward_m'] - 1)} | "
-                         f"{1e3 * r.max_wall_inward_m:.0f} | {_pct(r.max_wall_inward_m / base.max_wall_inward_m - 1)} | "
-                         f"{_final_state(d)} | {r.max_bolt_force_N / 1e3:.0f} |")
-    return "\n".join(lines)
+            checks.append((study, f"{getattr(r, column):g} {unit}{extra}", _case(r.case), r))
+    for f in sorted((REPO / "results/tunnel/timestep_probe").glob("*.json")):
+        d = json.loads(f.read_text())
+        checks.append(("time step", f"safety {d['row']['timestep_safety']:g} (half)", d, None))
+    basic = _case(_basic_seed1(s).case)
+    refs = {_bolt_model(basic): basic}
+    for study, value, d, r in checks:
+        if (study == "bolt_stiffness" and _bolt_model(d) == "bonded" and r is not None
+                and r.bolt_stiffness_cap == 1.6e10 and r.bolt_mass_factor == 1.0):
+            refs.setdefault("bonded", d)
+    lines = ["| check | value | bolt model | crown at lambda 1 (mm) | change | mean at lambda 1 (mm) | change | final wall max (mm) | change | final state | largest bolt force (kN, slab) | revision |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for study, value, d, _ in checks:
+        ref = refs.get(_bolt_model(d))
+        at, wall = _release_at(d, 1.0), case_wall(d)["max_wall_inward_m"]
+
+        def change(x, key):
+            if ref is None:
+                return "-"
+            x0 = (_release_at(ref, 1.0)[key] if key != "wall"
+                  else case_wall(ref)["max_wall_inward_m"])
+            return _pct(x / x0 - 1)
+        lines.append(f"| {study} | {value} | {_bolt_model(d)} | "
+                     f"{1e3 * at['crown_inward_m']:.0f} | {change(at['crown_inward_m'], 'crown_inward_m')} | "
+                     f"{1e3 * at['mean_inward_m']:.0f} | {change(at['mean_inward_m'], 'mean_inward_m')} | "
+                     f"{1e3 * wall:.0f} | {change(wall, 'wall')} | "
+                     f"{_final_state(d)} | {d['summary']['max_bolt_force_N'] / 1e3:.0f} | "
+                     f"{str(d.get('git_revision'))[:7]} |")
+    return "\n".join(lines) + ("\n\nchange: against the basic case of the same bolt model "
+                               "(rigid: the support table's; bonded: the bolt_stiffness "
+                               "table's default cap at mass factor 1); - where that case is "
+                               "not stored.")
 
 
 def tunnel_cost() -> str:
