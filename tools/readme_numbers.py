@@ -439,7 +439,6 @@ def tunnel_means() -> str:
     model (seed 1): along the release (crown and mean at lambda = 1) and at the final
     state (the wall's maximum). The rigid bolt's reference is the basic case; the bonded
     chain's, the bolt_stiffness table's default cap at mass factor 1."""
-    import json
     from yade_scripts.tunnel.study import case_wall
     s = _summary_with_wall()
     checks = []
@@ -451,9 +450,6 @@ def tunnel_means() -> str:
             extra = (f" at bolt mass factor {r.bolt_mass_factor:.3g}"
                      if study != "bolt_mass" and r.bolt_mass_factor != 1.0 else "")
             checks.append((study, f"{getattr(r, column):g} {unit}{extra}", _case(r.case), r))
-    for f in sorted((REPO / "results/tunnel/timestep_probe").glob("*.json")):
-        d = json.loads(f.read_text())
-        checks.append(("time step", f"safety {d['row']['timestep_safety']:g} (half)", d, None))
     basic = _case(_basic_seed1(s).case)
     refs = {_bolt_model(basic): basic}
     for study, value, d, r in checks:
