@@ -24,6 +24,11 @@ sys.path.insert(0, str(REPO))
 
 from yade_scripts.bolts.methods import BoltMethod  # noqa: E402
 
+sys.path.insert(0, str(REPO / "tools"))
+from snapshot_cases import bolt_model, case_row  # noqa: E402
+from snapshot_cases import release_at as _release_at  # noqa: E402
+from stale import reason_for  # noqa: E402
+
 METHOD_ORDER = {m.value: k for k, m in enumerate(BoltMethod)}
 """Rows of the methods tables in the registry's order, (a) to (e)."""
 
@@ -247,11 +252,6 @@ def _case(name: str) -> dict:
     return json.loads((REPO / "results/tunnel/cases" / f"{name}.json").read_text())
 
 
-def _release_at(data: dict, lam: float) -> dict:
-    """The release curve's record at the first lambda >= lam."""
-    return next(r for r in data["release_curve"] if r["lambda"] >= lam - 1e-9)
-
-
 def _final_state(data: dict) -> str:
     """'settled' / 'moving, X mm/s' (``tunnel.settling``), or a pre-settling run's."""
     st = data["stages"]["support_and_release"]
@@ -301,9 +301,7 @@ def tunnel_key() -> str:
         bolts = r.support == "bolts"
         d = _case(r.case)
         reached = _final_state(d)
-        # Cases before the rigid bolt landed (6c787c9) record no model: the bonded chain.
-        model = d["summary"].get("bolt_model") or "bonded"
-        lines.append(f"| {f'7 bolts, 8 m, {model}' if bolts else 'unsupported'} | {r.seed} | "
+        lines.append(f"| {f'7 bolts, 8 m, {bolt_model(d)}' if bolts else 'unsupported'} | {r.seed} | "
                      f"{1e3 * r.max_wall_inward_m:.0f} | {1e3 * r.crown_wall_m:.0f} | "
                      f"{1e3 * r.sidewall_wall_m:.0f} | "
                      f"{r.max_bolt_force_N / 1e3:.0f} | {r.cracks:.0f} | {reached} | "
@@ -426,19 +424,12 @@ def _basic_seed1(s):
     return s[(s.study == "support") & (s.support == "bolts") & (s.seed == 1)].iloc[0]
 
 
-def _bolt_model(data: dict) -> str:
-    """A case's bolt model; cases from before the rigid bolt (6c787c9) record none: the
-    bonded chain."""
-    if not data["summary"].get("n_bolts"):
-        return "-"
-    return data["summary"].get("bolt_model") or "bonded"
-
-
 def tunnel_means() -> str:
     """The time-step means and the release rate against the basic case of the same bolt
     model (seed 1): along the release (crown and mean at lambda = 1) and at the final
     state (the wall's maximum). The rigid bolt's reference is the basic case; the bonded
     chain's, the bolt_stiffness table's default cap at mass factor 1."""
+    from yade_scripts.tunnel.parameters import BOLT_STIFFNESS_CAP_N_PER_M
     from yade_scripts.tunnel.study import case_wall
     s = _summary_with_wall()
     checks = []
@@ -451,15 +442,15 @@ def tunnel_means() -> str:
                      if study != "bolt_mass" and r.bolt_mass_factor != 1.0 else "")
             checks.append((study, f"{getattr(r, column):g} {unit}{extra}", _case(r.case), r))
     basic = _case(_basic_seed1(s).case)
-    refs = {_bolt_model(basic): basic}
+    refs = {(bolt_model(basic) or '-'): basic}
     for study, value, d, r in checks:
-        if (study == "bolt_stiffness" and _bolt_model(d) == "bonded" and r is not None
-                and r.bolt_stiffness_cap == 1.6e10 and r.bolt_mass_factor == 1.0):
+        if (study == "bolt_stiffness" and (bolt_model(d) or '-') == "bonded" and r is not None
+                and r.bolt_stiffness_cap == BOLT_STIFFNESS_CAP_N_PER_M and r.bolt_mass_factor == 1.0):
             refs.setdefault("bonded", d)
     lines = ["| check | value | bolt model | crown at lambda 1 (mm) | change | mean at lambda 1 (mm) | change | final wall max (mm) | change | final state | largest bolt force (kN, slab) | revision |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for study, value, d, _ in checks:
-        ref = refs.get(_bolt_model(d))
+        ref = refs.get((bolt_model(d) or '-'))
         at, wall = _release_at(d, 1.0), case_wall(d)["max_wall_inward_m"]
 
         def change(x, key):
@@ -468,7 +459,7 @@ def tunnel_means() -> str:
             x0 = (_release_at(ref, 1.0)[key] if key != "wall"
                   else case_wall(ref)["max_wall_inward_m"])
             return _pct(x / x0 - 1)
-        lines.append(f"| {study} | {value} | {_bolt_model(d)} | "
+        lines.append(f"| {study} | {value} | {(bolt_model(d) or '-')} | "
                      f"{1e3 * at['crown_inward_m']:.0f} | {change(at['crown_inward_m'], 'crown_inward_m')} | "
                      f"{1e3 * at['mean_inward_m']:.0f} | {change(at['mean_inward_m'], 'mean_inward_m')} | "
                      f"{1e3 * wall:.0f} | {change(wall, 'wall')} | "
@@ -936,9 +927,6 @@ def tunnel_rerun() -> str:
     tools/snapshot_cases.py before the rerun) against its predecessor: the same row of
     the same table, the code of the rerun (the rigid bolt; tools/stale.py: up to date)."""
     import json
-    sys.path.insert(0, str(REPO / "tools"))
-    from snapshot_cases import case_row
-    from stale import reason_for
     before = pd.read_csv(REPO / "results" / "tunnel" / "before_rerun.csv").set_index("case")
     rows = []
     for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json")):
@@ -955,7 +943,7 @@ def tunnel_rerun() -> str:
         def pair(key, scale=1e3, fmt=".0f"):
             return f"{scale * old[key]:{fmt}} / {scale * new[key]:{fmt}}"
         def model(r):
-            m = r["bolt_model"]
+            m = r["bolt_model"]  # the snapshot's CSV reads "" as NaN
             return m if isinstance(m, str) and m else "-"
         rows.append(f"{f.stem} | {model(old)} / {model(new)} | "
                     f"{pair('crown_at_0.6_m')} | {pair('crown_at_0.9_m')} | "
@@ -974,8 +962,6 @@ def result_status() -> str:
     per results folder: every committed result file with provenance."""
     import subprocess
     from collections import Counter, defaultdict
-    sys.path.insert(0, str(REPO / "tools"))
-    from stale import reason_for
     files = subprocess.run(["git", "ls-files", "results/*.json", "data/fitted/methods/*.json"],
                            cwd=REPO, capture_output=True, text=True).stdout.split()
     groups = defaultdict(lambda: [0, Counter()])

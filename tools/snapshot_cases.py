@@ -25,12 +25,21 @@ def release_at(data: dict, lam: float) -> dict:
     return next(r for r in data["release_curve"] if r["lambda"] >= lam - 1e-9)
 
 
+def bolt_model(data: dict) -> str:
+    """A case's bolt model: "rigid" or "bonded", "" unsupported. Cases from before the
+    rigid bolt landed (6c787c9) record none: they ran the bonded chain."""
+    s = data["summary"]
+    if not s.get("n_bolts"):
+        return ""
+    return s.get("bolt_model") or "bonded"
+
+
 def case_row(data: dict) -> dict:
     w = case_wall(data)
     final = data["stages"]["support_and_release"]
     s = data["summary"]
     return {"case": data["name"], "git_revision": data.get("git_revision"),
-            "bolt_model": s.get("bolt_model", "bonded" if s.get("n_bolts") else ""),
+            "bolt_model": bolt_model(data),
             **{f"crown_at_{lam:g}_m": release_at(data, lam)["crown_inward_m"]
                for lam in (0.6, 0.9, 1.0)},
             "mean_at_1_m": release_at(data, 1.0)["mean_inward_m"],
