@@ -53,6 +53,7 @@ help:
 	@echo "make lab-ablation  each PIM correction alone off in the fitted pull-out and direct shear (results/lab/correction_ablation.csv)"
 	@echo "make tension-ratio  how far CPM moves the concrete's UCS / tensile strength (results/calibration/tension_ratio.*)"
 	@echo "make tunnel-step-profile  what one tunnel step costs, engine by engine (a benchmark: run it alone)"
+	@echo "make tunnel-timestep-probe  the reduced tunnel at safety 0.25-0.95: is the step small enough, could it be larger? (results/tunnel/timestep_probe.csv)"
 	@echo "make interface    PIM invariance study, the law's own ratios (results/interface/invariance.*)"
 	@echo "make interface-boundary  interface direct shear read from the boundary (results/interface/boundary.*)"
 	@echo "make shear-lag    progressive slip against the grouted-bolt closed form (results/interface/shear_lag.*)"

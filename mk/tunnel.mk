@@ -36,3 +36,11 @@ tunnel-step-profile: results/tunnel/step_profile_provenance.json
 results/tunnel/step_profile_provenance.json: $(STALE_GATE) studies/tunnel/step_profile.py data/materials/tunnel_rock.json \
                                              $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/step_profile.py $(PROFILE_SEED))
+
+# The reduced tunnel at four time steps (is the study's step small enough, could it be larger?).
+.PHONY: tunnel-timestep-probe
+tunnel-timestep-probe: results/tunnel/timestep_probe_provenance.json
+results/tunnel/timestep_probe_provenance.json: $(STALE_GATE) studies/tunnel/timestep_probe.py \
+                                               data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/timestep_probe.py run && \
+	  $(YADE) -n -j1 -x studies/tunnel/timestep_probe.py collect)
