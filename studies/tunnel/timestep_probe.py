@@ -20,7 +20,8 @@ Method.
   holds the safety). Measured: the crown's and the mean wall's inward displacement at
   lambda 0.6, 0.9 and 1 (the release curve, the same path at the same rate in time),
   the final wall maximum and state, the steps and the wall time; a run that the energy
-  watch stops is recorded as such with its step.
+  watch stops, or that does not reach a stage's equilibrium within its budget, is
+  recorded as that failure with its step.
   The claim is checked against the 0.25 run (the smallest step): a step is good enough
   where its crown at lambda 1 is within 2% of it.
 
@@ -58,25 +59,37 @@ def case_for(safety: float, bolted: bool):
 
 
 def run(safeties):
+    """Each safety unsupported then bolted. A run that the energy watch stops, or whose
+    stage does not reach its equilibrium within its budget, is stored as that failure
+    (with its step); when the ground itself failed, the bolted case (the same ground) is
+    stored with the same failure, not run again."""
     from yade import O
+    from yade_scripts.common.equilibrium import NotInEquilibrium
     from yade_scripts.common.guards import RunawayError
     from yade_scripts.tunnel import study
     from yade_scripts.tunnel.run import run_case
     OUT.mkdir(parents=True, exist_ok=True)
     for safety in safeties:
+        ground_failure = None
         for bolted in (False, True):
             case = case_for(safety, bolted)
             row = {"study": "timestep_probe", "support": "bolts" if bolted else "none",
                    "timestep_safety": safety, "seed": case.geometry.seed}
             started = time.time()
-            try:
-                result = run_case(case, Progress(case.name))
-            except RunawayError as e:
+            failure, step = ground_failure, None
+            if failure is None:
+                try:
+                    result = run_case(case, Progress(case.name))
+                except (RunawayError, NotInEquilibrium) as e:
+                    failure, step = f"{type(e).__name__}: {e}", int(O.iter)
+                    if "stage 1" in str(e):
+                        ground_failure = failure
+            if failure is not None:
                 write_json(OUT / f"{case.name}.json", {
-                    "name": case.name, "row": row, "runaway": str(e), "iter": int(O.iter),
-                    **provenance(study._jsonable(dataclasses.asdict(case)), seed=case.geometry.seed,
-                                 wall_time_s=time.time() - started)})
-                print(f"{case.name}: ran away at step {O.iter}: {e}", flush=True)
+                    "name": case.name, "row": row, "failure": failure, "iter": step,
+                    **provenance(study._jsonable(dataclasses.asdict(case)),
+                                 seed=case.geometry.seed, wall_time_s=time.time() - started)})
+                print(f"{case.name}: failed at step {step}: {failure}", flush=True)
                 O.reset()
                 continue
             study.save_result(result, row, directory=OUT)
@@ -97,8 +110,9 @@ def collect():
         row = {"case": data["name"], "support": data["row"]["support"],
                "timestep_safety": data["row"]["timestep_safety"],
                "git_revision": data.get("git_revision")}
-        if "runaway" in data:
-            rows.append({**row, "final_state": f"ran away at step {data['iter']}"})
+        if "failure" in data:
+            at = f" at step {data['iter']}" if data["iter"] is not None else ""
+            rows.append({**row, "final_state": f"failed{at}: {data['failure']}"})
             continue
         for lam in LAMBDAS:
             r = _release_at(data, lam)
