@@ -922,6 +922,27 @@ def ductility_probe() -> str:
     return out
 
 
+def timestep_probe() -> str:
+    """The reduced tunnel at four time steps (results/tunnel/timestep_probe.csv): crown and
+    wall mean along the release against the smallest step, the final state, the cost."""
+    t = pd.read_csv(REPO / "results" / "tunnel" / "timestep_probe.csv")
+    rows = []
+    for _, r in t.iterrows():
+        head = f"{r['support']} | {r['timestep_safety']:g}"
+        if str(r["final_state"]).startswith("failed"):
+            rows.append(f"{head} | " + " | ".join(["-"] * 5)
+                        + f" | {r['final_state']} | - | - | {r['git_revision'][:7]}")
+            continue
+        cells = [f"{1e3 * r[f'crown_at_{lam}_m']:.1f} ({_pct(r[f'crown_at_{lam}_vs_reference'])})"
+                 for lam in ("0.6", "0.9", "1")]
+        rows.append(f"{head} | {1e3 * r['dt_s']:.3f} | " + " | ".join(cells)
+                    + f" | {1e3 * r['mean_at_1_m']:.1f} | {r['final_state']} | "
+                    f"{int(r['steps'])} | {r['wall_s']:.0f} | {r['git_revision'][:7]}")
+    return _table("support | safety | dt (ms) | crown at lambda 0.6 (mm, vs safety 0.25) | "
+                  "at 0.9 | at 1 | mean at 1 (mm) | final state | steps | wall time (s) | "
+                  "revision", rows)
+
+
 def tunnel_rerun() -> str:
     """Each tunnel case rerun since the snapshot (results/tunnel/before_rerun.csv, made by
     tools/snapshot_cases.py before the rerun) against its predecessor: the same row of
@@ -1006,7 +1027,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread,
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
           "specimen_size": specimen_size,
-          "ductility_probe": ductility_probe, "result_status": result_status,
+          "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
+          "result_status": result_status,
           "tunnel_rerun": tunnel_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
