@@ -19,6 +19,7 @@ results/tunnel/summary.csv: studies/tunnel/tunnel.py $(TUNNEL_TABLES) data/mater
 	        studies/tunnel/$$s.table studies/tunnel/tunnel.py || exit 1; done
 	$(YADE) -n -j1 -x studies/tunnel/tunnel.py collect
 	$(PY) studies/tunnel/wall_report.py
+	$(PY) studies/tunnel/release_report.py
 
 grc-check: results/tunnel/grc_check.csv
 results/tunnel/grc_check.csv: studies/tunnel/grc_check.py studies/tunnel/grc_check.table \

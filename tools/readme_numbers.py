@@ -420,55 +420,60 @@ def tunnel_seeds() -> str:
                                      spread)
 
 
-def _basic_seed1(s):
-    return s[(s.study == "support") & (s.support == "bolts") & (s.seed == 1)].iloc[0]
-
-
 def tunnel_means() -> str:
-    """The time-step means and the release rate against the basic case of the same bolt
-    model (seed 1): along the release (crown and mean at lambda = 1) and at the final
-    state (the wall's maximum). The rigid bolt's reference is the basic case; the bonded
-    chain's, the bolt_stiffness table's default cap at mass factor 1."""
+    """The time-step means and the release rate against the study's own case of the same
+    support, seed and bolt model: along the release (crown at lambda 0.6, 0.9 and 1; the
+    wall mean at 1) and at the final state (the wall's maximum). The rigid bolt's and the
+    unsupported case's reference is the support table's case of that seed; the bonded
+    chain's, the bolt_stiffness table's default cap at mass factor 1 (seed 1)."""
     from yade_scripts.tunnel.parameters import BOLT_STIFFNESS_CAP_N_PER_M
     from yade_scripts.tunnel.study import case_wall
     s = _summary_with_wall()
+    lams = (0.6, 0.9, 1.0)
     checks = []
     for study, column, unit in (("bolt_mass", "bolt_mass_factor", "x"),
                                 ("bolt_stiffness", "bolt_stiffness_cap", "N/m per m"),
                                 ("release_rate", "release_time_s", "s per unit lambda")):
-        for r in s[s.study == study].sort_values([column, "bolt_mass_factor"]).itertuples():
+        rows = s[s.study == study].sort_values(["support", "seed", column, "bolt_mass_factor"],
+                                               ascending=[False, True, True, True])
+        for r in rows.itertuples():
             # A cap run at another mass factor says so (the stiffness alone, at one mass).
             extra = (f" at bolt mass factor {r.bolt_mass_factor:.3g}"
                      if study != "bolt_mass" and r.bolt_mass_factor != 1.0 else "")
-            checks.append((study, f"{getattr(r, column):g} {unit}{extra}", _case(r.case), r))
-    basic = _case(_basic_seed1(s).case)
-    refs = {(bolt_model(basic) or '-'): basic}
-    for study, value, d, r in checks:
-        if (study == "bolt_stiffness" and (bolt_model(d) or '-') == "bonded" and r is not None
+            who = ("unsupported, " if r.support == "none" else "") + f"seed {r.seed}"
+            checks.append((study, f"{getattr(r, column):g} {unit}{extra}", who, _case(r.case), r))
+    refs = {}
+    for r in s[s.study == "support"].itertuples():
+        d = _case(r.case)
+        refs[(r.support, r.seed, bolt_model(d) or "-")] = d
+    for study, _, _, d, r in checks:
+        if (study == "bolt_stiffness" and (bolt_model(d) or '-') == "bonded"
                 and r.bolt_stiffness_cap == BOLT_STIFFNESS_CAP_N_PER_M and r.bolt_mass_factor == 1.0):
-            refs.setdefault("bonded", d)
-    lines = ["| check | value | bolt model | crown at lambda 1 (mm) | change | mean at lambda 1 (mm) | change | final wall max (mm) | change | final state | largest bolt force (kN, slab) | revision |",
+            refs.setdefault(("bolts", r.seed, "bonded"), d)
+    lines = ["| check | value | case | bolt model | crown at lambda 0.6 / 0.9 / 1 (mm) | change | "
+             "mean at lambda 1 (mm) | change | final wall max (mm) | final state | "
+             "largest bolt force (kN, slab) | revision |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for study, value, d, _ in checks:
-        ref = refs.get((bolt_model(d) or '-'))
-        at, wall = _release_at(d, 1.0), case_wall(d)["max_wall_inward_m"]
-
-        def change(x, key):
-            if ref is None:
-                return "-"
-            x0 = (_release_at(ref, 1.0)[key] if key != "wall"
-                  else case_wall(ref)["max_wall_inward_m"])
-            return _pct(x / x0 - 1)
-        lines.append(f"| {study} | {value} | {(bolt_model(d) or '-')} | "
-                     f"{1e3 * at['crown_inward_m']:.0f} | {change(at['crown_inward_m'], 'crown_inward_m')} | "
-                     f"{1e3 * at['mean_inward_m']:.0f} | {change(at['mean_inward_m'], 'mean_inward_m')} | "
-                     f"{1e3 * wall:.0f} | {change(wall, 'wall')} | "
+    for study, value, who, d, r in checks:
+        ref = refs.get((r.support, r.seed, bolt_model(d) or "-"))
+        crowns = [_release_at(d, x)["crown_inward_m"] for x in lams]
+        mean, wall = _release_at(d, 1.0)["mean_inward_m"], case_wall(d)["max_wall_inward_m"]
+        if ref is None:
+            crown_change = mean_change = "-"
+        else:
+            crown_change = " / ".join(f"{100 * (c / _release_at(ref, x)['crown_inward_m'] - 1):+.1f}"
+                                      for c, x in zip(crowns, lams)) + "%"
+            mean_change = _pct(mean / _release_at(ref, 1.0)["mean_inward_m"] - 1)
+        lines.append(f"| {study} | {value} | {who} | {(bolt_model(d) or '-')} | "
+                     + " / ".join(f"{1e3 * c:.0f}" for c in crowns) + f" | {crown_change} | "
+                     f"{1e3 * mean:.0f} | {mean_change} | {1e3 * wall:.0f} | "
                      f"{_final_state(d)} | {d['summary']['max_bolt_force_N'] / 1e3:.0f} | "
                      f"{str(d.get('git_revision'))[:7]} |")
-    return "\n".join(lines) + ("\n\nchange: against the basic case of the same bolt model "
-                               "(rigid: the support table's; bonded: the bolt_stiffness "
-                               "table's default cap at mass factor 1); - where that case is "
-                               "not stored.")
+    return "\n".join(lines) + ("\n\nchange: against the study's own case of the same support, "
+                               "seed and bolt model (rigid and unsupported: the support "
+                               "table's, released at 12 s per unit lambda with mass factor 1; "
+                               "bonded: the bolt_stiffness table's default cap at mass factor "
+                               "1); - where that case is not stored.")
 
 
 def tunnel_cost() -> str:
