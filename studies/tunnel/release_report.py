@@ -13,7 +13,7 @@ wall's maximum, `tunnel.study.case_wall`). The question it answers: along the re
 at the end, does the slower release change what the bolts do?
 
 Run:  /usr/bin/python3 studies/tunnel/release_report.py     (seconds; no YADE)
-Writes results/tunnel/release_curves.png and release_curves.csv (case, support, seed,
+Writes results/tunnel/release_curves.png, release_curves_provenance.json and release_curves.csv (case, support, seed,
 release_time_s, lambda, crown_inward_m, mean_inward_m, final_settled, wall_max_m,
 git_revision: one row per record of each release curve).
 """
@@ -28,8 +28,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from yade_scripts.common.atomic_write import write_csv  # noqa: E402
-from yade_scripts.common.provenance import REPO  # noqa: E402
+from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
+from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
 from yade_scripts.tunnel import study  # noqa: E402
 
 OUT = REPO / "results" / "tunnel"
@@ -68,6 +68,9 @@ def main():
         print("no stored release_rate case")
         return
     write_csv(OUT / "release_curves.csv", t)
+    write_json(OUT / "release_curves_provenance.json", provenance(
+        {"cases": sorted(t.case.unique()),
+         "revisions": sorted({str(x) for x in t.git_revision.unique()})}))
     seeds = sorted(t.seed.unique())
     times = sorted(t.release_time_s.unique())
     colours = dict(zip(times, plt.cm.viridis([i / max(1, len(times) - 1) for i in range(len(times))])))
