@@ -20,6 +20,7 @@ results/tunnel/summary.csv: studies/tunnel/tunnel.py $(TUNNEL_TABLES) data/mater
 	$(YADE) -n -j1 -x studies/tunnel/tunnel.py collect
 	$(PY) studies/tunnel/wall_report.py
 	$(PY) studies/tunnel/release_report.py
+	$(PY) studies/tunnel/trend_report.py
 
 grc-check: results/tunnel/grc_check.csv
 results/tunnel/grc_check.csv: studies/tunnel/grc_check.py studies/tunnel/grc_check.table \

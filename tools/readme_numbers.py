@@ -25,8 +25,9 @@ sys.path.insert(0, str(REPO))
 from yade_scripts.bolts.methods import BoltMethod  # noqa: E402
 
 sys.path.insert(0, str(REPO / "tools"))
-from snapshot_cases import bolt_model, case_row  # noqa: E402
-from snapshot_cases import release_at as _release_at  # noqa: E402
+from snapshot_cases import case_row  # noqa: E402
+from yade_scripts.tunnel.readings import bolt_model  # noqa: E402
+from yade_scripts.tunnel.readings import release_at as _release_at  # noqa: E402
 from stale import reason_for  # noqa: E402
 
 METHOD_ORDER = {m.value: k for k, m in enumerate(BoltMethod)}

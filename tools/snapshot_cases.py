@@ -17,21 +17,8 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from yade_scripts.common.atomic_write import write_csv  # noqa: E402
+from yade_scripts.tunnel.readings import bolt_model, release_at  # noqa: E402
 from yade_scripts.tunnel.study import CASES_DIR, case_wall  # noqa: E402
-
-
-def release_at(data: dict, lam: float) -> dict:
-    """The release curve's first record at or beyond lambda (-)."""
-    return next(r for r in data["release_curve"] if r["lambda"] >= lam - 1e-9)
-
-
-def bolt_model(data: dict) -> str:
-    """A case's bolt model: "rigid" or "bonded", "" unsupported. Cases from before the
-    rigid bolt landed (6c787c9) record none: they ran the bonded chain."""
-    s = data["summary"]
-    if not s.get("n_bolts"):
-        return ""
-    return s.get("bolt_model") or "bonded"
 
 
 def case_row(data: dict) -> dict:

@@ -1,0 +1,169 @@
+"""The parametric studies along the release: what each bolt parameter does to the crown
+before the final state, every seed shown, against what one case can resolve.
+
+Why. The study figures of `tunnel.py collect` (<study>.png) plot the wall's maximum at
+the final state. At 86 m the basic bolts are at the edge of stability, and whether a
+crown comes to rest turns on changes as small as 1% of the bolt's mass (README, "The
+rerun"), so a final state is a draw and its maximum is no trend. Along the release every
+case passes the same stages on the same path and at the same rate; there the bolts'
+effect is read as the crown's convergence against the unsupported case of the same
+ground (overburden, seed, release rate).
+
+Method. For every row of the parametric tables (length, number, overburden, friction,
+normal_stiffness, shear_stiffness, lambda_install) whose case is stored: the crown's
+inward displacement at lambda = 0.6, 0.9 and 1 (`tunnel.readings.release_at`) and its
+change against the unsupported case with the same `readings.reference_key`. The bolt
+model is each case's own record: rigid (the rerun's model) drawn filled, bonded (cases
+from before the twelfth session's rerun, `tools/stale.py` calls them stale) hollow. What
+one case can resolve: the basic case of seed 1 and its four bolt-mass variants (x1/4,
+x0.99, x1.01, x4; bolt_mass.table), five runs that differ by nothing the crown should
+feel; their range at each lambda is drawn as a grey band.
+
+Run:  /usr/bin/python3 studies/tunnel/trend_report.py     (seconds; no YADE)
+Writes results/tunnel/release_trends_lambda0.6.png and _lambda0.9.png, release_trends.csv (study, case, value, seed,
+bolt_model, git_revision, crown_at_<lambda>_m, unsupported_crown_at_<lambda>_m,
+crown_change_at_<lambda>: fraction, final_settled, wall_max_m) and
+release_trends_provenance.json.
+"""
+import os
+import sys
+
+sys.path.insert(0, os.getcwd())
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
+from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
+from yade_scripts.tunnel import study  # noqa: E402
+from yade_scripts.tunnel.readings import bolt_model, reference_key, release_at  # noqa: E402
+
+OUT = REPO / "results" / "tunnel"
+TABLES = REPO / "studies" / "tunnel"
+LAMBDAS = (0.6, 0.9, 1.0)
+FIGURE_LAMBDAS = (0.6, 0.9)
+"""0.6: before the rock around the crown fails, where one case resolves the crown to under
+1%; 0.9: after, to a few per cent (the grey band)."""
+STUDIES = (("length", "length_m", "bolt length (m)"), ("number", "n_bolts", "number of bolts"),
+           ("overburden", "overburden_m", "overburden (m)"),
+           ("friction", "mu", "interface friction coefficient (-)"),
+           ("normal_stiffness", "kn", "interface normal stiffness (N/m^3)"),
+           ("shear_stiffness", "ks", "interface shear stiffness (N/m^3)"),
+           ("lambda_install", "lambda_install", "lambda at installation (-)"))
+NOISE_TABLE = "bolt_mass"
+SEED_MARKERS = {1: "o", 2: "s", 3: "^"}
+
+
+def stored(rows):
+    """(row, stored case) for the rows whose case has run."""
+    out = []
+    for r in rows:
+        data = study.load_result(study.case_name(r))
+        if data is not None:
+            out.append((r, data))
+    return out
+
+
+def unsupported_cases() -> dict:
+    """reference_key -> the stored unsupported case, over every table."""
+    refs = {}
+    for table in sorted(TABLES.glob("*.table")):
+        if table.stem == "grc_check":
+            continue
+        for r, data in stored([r for r in study.read_table(table) if r["support"] == "none"]):
+            refs.setdefault(reference_key(r), data)
+    return refs
+
+
+def reading(name: str, r: dict, data: dict, ref: dict | None) -> dict:
+    w = study.case_wall(data)
+    rec = {"study": name, "case": data["name"], "seed": int(r["seed"]),
+           "bolt_model": bolt_model(data), "git_revision": str(data.get("git_revision"))[:7],
+           "final_settled": w["settled"], "wall_max_m": w["max_wall_inward_m"]}
+    for lam in LAMBDAS:
+        crown = release_at(data, lam)["crown_inward_m"]
+        base = release_at(ref, lam)["crown_inward_m"] if ref is not None else float("nan")
+        rec[f"crown_at_{lam:g}_m"] = crown
+        rec[f"unsupported_crown_at_{lam:g}_m"] = base
+        rec[f"crown_change_at_{lam:g}"] = crown / base - 1.0
+    return rec
+
+
+def readings() -> pd.DataFrame:
+    refs = unsupported_cases()
+    records = []
+    for name, column, _ in STUDIES + ((NOISE_TABLE, "bolt_mass_factor", ""),):
+        for r, data in stored(study.read_table(TABLES / f"{name}.table")):
+            if r["support"] != "bolts":
+                continue
+            rec = reading(name, r, data, refs.get(reference_key(r)))
+            rec["value"] = float(r[column])
+            records.append(rec)
+    return pd.DataFrame(records)
+
+
+def draw(t: pd.DataFrame, lam: float):
+    col = f"crown_change_at_{lam:g}"
+    noise = t[(t.study == NOISE_TABLE) & (t.seed == 1) & (t.bolt_model == "rigid")][col] * 100
+    fig, axes = plt.subplots(2, 4, figsize=(18, 8.5))
+    for ax, (name, _, label) in zip(axes.flat, STUDIES):
+        sub = t[t.study == name]
+        for (seed, model), g in sub.groupby(["seed", "bolt_model"]):
+            rigid = model == "rigid"
+            ax.plot(g.value, 100 * g[col], SEED_MARKERS.get(seed, "x"), ms=7,
+                    color=f"C{seed - 1}", mfc=f"C{seed - 1}" if rigid else "none",
+                    label=f"seed {seed}, {model}")
+        line = sub[(sub.seed == 1) & (sub.bolt_model == "rigid")].sort_values("value")
+        ax.plot(line.value, 100 * line[col], "-", color="C0", lw=1)
+        if len(noise) and name != "overburden":
+            ax.axhspan(noise.min(), noise.max(), color="0.85", zorder=0)
+        if name in ("normal_stiffness", "shear_stiffness"):
+            ax.set_xscale("log")
+        ax.set_xlabel(label)
+        ax.set_ylabel(f"crown at lambda {lam:g} vs unsupported (%)")
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    info = axes.flat[-1]
+    info.axis("off")
+    info.text(0.0, 0.95, "Filled: rigid bolt (the rerun's model).\n"
+              "Hollow: bonded bolt (before the rerun; stale).\n"
+              "Line: seed 1, rigid.\n"
+              "Grey band: the basic case of seed 1 and its\n"
+              "four bolt-mass variants (x1/4, x0.99, x1.01, x4),\n"
+              f"range at lambda {lam:g}: what one case can resolve\n"
+              f"({noise.min():+.1f} to {noise.max():+.1f}%; n = {len(noise)}).\n\n"
+              "Against the unsupported case of the same\n"
+              "overburden, seed and release rate.", va="top", fontsize=10)
+    fig.suptitle(f"Along the release, lambda = {lam:g}: the crown's convergence with bolts "
+                 "against without (86 m, 7 bolts of 8 m, mu 0.83, k_n 2e8, k_s 9e7, "
+                 "installed at 0.3, unless varied)")
+    fig.tight_layout()
+    return fig
+
+
+def main():
+    t = readings()
+    if t.empty:
+        print("no stored parametric case")
+        return
+    t = t.sort_values(["study", "value", "seed"]).reset_index(drop=True)
+    write_csv(OUT / "release_trends.csv", t)
+    write_json(OUT / "release_trends_provenance.json", provenance(
+        {"cases": sorted(t.case.unique()), "revisions": sorted(t.git_revision.unique())}))
+    for lam in FIGURE_LAMBDAS:
+        fig = draw(t, lam)
+        tmp = OUT / f"release_trends_lambda{lam:g}.tmp.png"
+        fig.savefig(tmp, dpi=100)
+        plt.close(fig)
+        os.replace(tmp, OUT / f"release_trends_lambda{lam:g}.png")
+    cols = ["study", "value", "seed", "bolt_model"] + [f"crown_change_at_{x:g}" for x in LAMBDAS]
+    with pd.option_context("display.width", 200):
+        print(t[cols].to_string(index=False, float_format=lambda x: f"{x:.3g}"))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,41 @@
+"""Readings of a stored case (tunnel.readings): the release curve is read at the stage the
+case reached, never before it, and a bolted case is paired only with the unsupported case
+of the same ground and release."""
+import pytest
+
+from yade_scripts.tunnel import readings
+
+CURVE = [{"lambda": lam, "crown_inward_m": 0.1 + lam, "mean_inward_m": lam / 2.0, "iter": i}
+         for i, lam in enumerate((0.0, 0.29999999999, 0.35, 0.6, 0.9, 1.0))]
+CASE = {"name": "synthetic", "release_curve": CURVE, "summary": {"n_bolts": 7}}
+
+
+def test_release_at_takes_the_first_record_at_or_past_lambda():
+    # 0.29999999999 is 0.3 on the curve's own grid (recorded lambdas carry round-off).
+    assert readings.release_at(CASE, 0.3)["iter"] == 1
+    assert readings.release_at(CASE, 0.31)["iter"] == 2   # the stage reached, not before
+    assert readings.release_at(CASE, 1.0)["crown_inward_m"] == pytest.approx(1.1)
+
+
+def test_release_at_refuses_a_lambda_the_case_did_not_reach_or_outside_0_1():
+    short = dict(CASE, release_curve=CURVE[:4])
+    with pytest.raises(ValueError, match="ends at lambda 0.600"):
+        readings.release_at(short, 0.9)
+    with pytest.raises(ValueError, match=r"lambda must be in \[0, 1\]"):
+        readings.release_at(CASE, 1.2)
+
+
+def test_bolt_model_of_old_unsupported_and_rigid_cases():
+    assert readings.bolt_model(CASE) == "bonded"        # before 6c787c9: no record
+    assert readings.bolt_model({"summary": {"n_bolts": 7, "bolt_model": "rigid"}}) == "rigid"
+    assert readings.bolt_model({"summary": {"n_bolts": 0}}) == ""
+
+
+def test_reference_key_pairs_the_same_ground_and_release_only():
+    bolted = {"overburden_m": 86.0, "seed": 2, "release_time_s": 12.0, "mean_diameter_m": 0.0,
+              "support": "bolts", "n_bolts": 7}
+    none = {"overburden_m": 86.0, "seed": 2, "support": "none"}   # defaults: 12 s, 0
+    assert readings.reference_key(bolted) == readings.reference_key(none)
+    for change in ({"seed": 3}, {"overburden_m": 100.0}, {"release_time_s": 48.0},
+                   {"mean_diameter_m": 1.0}):
+        assert readings.reference_key({**bolted, **change}) != readings.reference_key(none)

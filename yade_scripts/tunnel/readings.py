@@ -1,0 +1,41 @@
+"""Readings of a stored tunnel case (its results/tunnel/cases/<case>.json) that reports and
+tools share: the release curve at a stage of the release, the bolt model it ran, and the
+unsupported case that a bolted one is compared with.
+
+Why a module of its own: the run (``tunnel.run``, ``tunnel.study``) does not import it, so
+a report can grow here without changing the code that every stored case records.
+"""
+from __future__ import annotations
+
+from .study import DEFAULT_RELEASE_TIME_S
+
+
+def release_at(data: dict, lam: float) -> dict:
+    """The release curve's first record at or beyond lambda (-): {lambda, iter,
+    crown_inward_m, mean_inward_m}. The curve is recorded on its own grid, so this is the
+    stage reached, not an interpolation."""
+    if not 0.0 <= lam <= 1.0:
+        raise ValueError(f"lambda must be in [0, 1] (-), got {lam}")
+    for record in data["release_curve"]:
+        if record["lambda"] >= lam - 1e-9:
+            return record
+    raise ValueError(f"case {data.get('name')!r}: its release curve ends at lambda "
+                     f"{data['release_curve'][-1]['lambda']:.3f}, before {lam}")
+
+
+def bolt_model(data: dict) -> str:
+    """A case's bolt model: "rigid" or "bonded", "" unsupported. Cases from before the
+    rigid bolt landed (6c787c9) record none: they ran the bonded chain."""
+    s = data["summary"]
+    if not s.get("n_bolts"):
+        return ""
+    return s.get("bolt_model") or "bonded"
+
+
+def reference_key(row: dict) -> tuple:
+    """What a bolted row shares with the unsupported case it is compared with: the
+    overburden (m), the packing seed, the release time (s per unit lambda) and the
+    particle size (m; 0 = the material's). Two rows with equal keys ran the same ground
+    through the same release, so their difference is the bolts'."""
+    return (float(row["overburden_m"]), int(row["seed"]),
+            float(row.get("release_time_s", DEFAULT_RELEASE_TIME_S)), float(row.get("mean_diameter_m", 0.0) or 0.0))
