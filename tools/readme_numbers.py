@@ -377,6 +377,38 @@ def tunnel_effects() -> str:
     return "\n".join(lines)
 
 
+def tunnel_trends() -> str:
+    """Each parametric study along the release with the rigid bolt (release_trends.csv,
+    studies/tunnel/trend_report.py): the crown's change against the same ground's
+    unsupported case at lambda 0.6, 0.9 and 1, seed by seed, and the final state; the
+    bolt-mass runs' range first (what one case resolves)."""
+    t = pd.read_csv(REPO / "results/tunnel/release_trends.csv")
+    t = t[t.bolt_model == "rigid"]
+    lams = (0.6, 0.9, 1.0)
+    noise = t[(t.study == "bolt_mass") & (t.seed == 1)]
+    lines = [f"Resolution: the basic case of seed 1 and its {len(noise) - 1} bolt-mass variants "
+             "at lambda 0.6 / 0.9 / 1 span "
+             + " / ".join(f"{100 * noise[f'crown_change_at_{x:g}'].min():+.1f} to "
+                          f"{100 * noise[f'crown_change_at_{x:g}'].max():+.1f}%" for x in lams)
+             + " against the unsupported case.", "",
+             "| study | value | seed | crown at 0.6 | at 0.9 | at 1 (vs unsupported) | final state | wall max (m) | revision |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    rows = t[t.study != "bolt_mass"].sort_values(["study", "value", "seed"])
+    shared = rows.case.value_counts()
+    shared = set(shared[shared > 1].index)  # the basic case, in every study's table
+    rows = rows.assign(study=[("basic (every study)" if c in shared else s)
+                              for s, c in zip(rows.study, rows.case)]).drop_duplicates("case")
+    rows = rows.assign(first=rows.study != "basic (every study)").sort_values(
+        ["first", "study", "value", "seed"])
+    for r in rows.to_dict("records"):
+        changes = [_pct(r[f"crown_change_at_{x:g}"]) for x in lams]
+        value = "-" if r["study"].startswith("basic") else f"{r['value']:g}"
+        lines.append(f"| {r['study']} | {value} | {r['seed']} | " + " | ".join(changes)
+                     + f" | {'settled' if r['final_settled'] else 'moving'} | "
+                     f"{r['wall_max_m']:.2f} | {r['git_revision']} |")
+    return "\n".join(lines)
+
+
 def tunnel_seeds() -> str:
     """Every bolted case run at more than one seed, seed by seed: the crown at lambda 0.9
     against the unsupported case of the same overburden and seed, and the crown's wall
@@ -1021,6 +1053,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
+          "tunnel_trends": tunnel_trends,
           "tunnel_kirsch": tunnel_kirsch, "tunnel_seeds": tunnel_seeds, "grc_seeds": grc_seeds, "grc_brittle": grc_brittle,
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "table1_mechanisms": table1_mechanisms,
