@@ -33,9 +33,10 @@ def test_bolt_model_of_old_unsupported_and_rigid_cases():
 
 def test_reference_key_pairs_the_same_ground_and_release_only():
     bolted = {"overburden_m": 86.0, "seed": 2, "release_time_s": 12.0, "mean_diameter_m": 0.0,
-              "support": "bolts", "n_bolts": 7}
-    none = {"overburden_m": 86.0, "seed": 2, "support": "none"}   # defaults: 12 s, 0
+              "lambda_install": 0.3, "support": "bolts", "n_bolts": 7}
+    none = {"overburden_m": 86.0, "seed": 2, "lambda_install": 0.3,
+            "support": "none"}   # defaults: 12 s, 0
     assert readings.reference_key(bolted) == readings.reference_key(none)
     for change in ({"seed": 3}, {"overburden_m": 100.0}, {"release_time_s": 48.0},
-                   {"mean_diameter_m": 1.0}):
+                   {"mean_diameter_m": 1.0}, {"lambda_install": 0.9}):
         assert readings.reference_key({**bolted, **change}) != readings.reference_key(none)
