@@ -36,10 +36,11 @@ def reference_key(row: dict) -> tuple:
     """What a bolted row shares with the unsupported case it is compared with: the
     overburden (m), the packing seed, the release time (s per unit lambda), the particle
     size (m; 0 = the material's) and lambda at installation (-). The release pauses at
-    lambda_install for the stage's equilibrium, with or without bolts (a pause of about
-    600 steps at 0.3 in the basic case), so a case installed at 0.9 and the unsupported
-    case paused at 0.3 differ along the release before any bolt exists: equal keys mean
-    the same ground through the same release, so that the difference is the bolts'."""
+    lambda_install for the stage's equilibrium (about 600 steps at 0.3 in the basic case),
+    and an unsupported case always pauses at 0.3 (``run.lambda_install``: its row's value
+    is not used), so a case installed at 0.9 reads 1.6% below it at lambda 0.6, before any
+    bolt exists. A bolted case installed elsewhere than 0.3 has no unsupported case on its
+    path yet: its key matches none."""
     return (float(row["overburden_m"]), int(row["seed"]),
             float(row.get("release_time_s", DEFAULT_RELEASE_TIME_S)),
             float(row.get("mean_diameter_m", 0.0) or 0.0), float(row["lambda_install"]))
