@@ -401,11 +401,14 @@ def tunnel_trends() -> str:
     rows = rows.assign(first=rows.study != "basic (every study)").sort_values(
         ["first", "study", "value", "seed"])
     for r in rows.to_dict("records"):
-        changes = [_pct(r[f"crown_change_at_{x:g}"]) for x in lams]
+        changes = [_pct(r[f"crown_change_at_{x:g}"]) if r[f"crown_change_at_{x:g}"] == r[f"crown_change_at_{x:g}"]
+                   else "no reference" for x in lams]
         value = "-" if r["study"].startswith("basic") else f"{r['value']:g}"
         lines.append(f"| {r['study']} | {value} | {r['seed']} | " + " | ".join(changes)
                      + f" | {'settled' if r['final_settled'] else 'moving'} | "
                      f"{r['wall_max_m']:.2f} | {r['git_revision']} |")
+    lines.append("\nno reference: installed elsewhere than at lambda 0.3, the case pauses there, "
+                 "and no unsupported case pauses anywhere but at 0.3 (readings.reference_key).")
     return "\n".join(lines)
 
 
