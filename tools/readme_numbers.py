@@ -401,7 +401,7 @@ def tunnel_trends() -> str:
     rows = rows.assign(first=rows.study != "basic (every study)").sort_values(
         ["first", "study", "value", "seed"])
     for r in rows.to_dict("records"):
-        changes = [_pct(r[f"crown_change_at_{x:g}"]) if r[f"crown_change_at_{x:g}"] == r[f"crown_change_at_{x:g}"]
+        changes = [_pct(r[f"crown_change_at_{x:g}"]) if pd.notna(r[f"crown_change_at_{x:g}"])
                    else "no reference" for x in lams]
         value = "-" if r["study"].startswith("basic") else f"{r['value']:g}"
         lines.append(f"| {r['study']} | {value} | {r['seed']} | " + " | ".join(changes)

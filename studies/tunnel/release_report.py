@@ -31,6 +31,7 @@ import pandas as pd  # noqa: E402
 from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
 from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
 from yade_scripts.tunnel import study  # noqa: E402
+from yade_scripts.tunnel.readings import stored_cases  # noqa: E402
 
 OUT = REPO / "results" / "tunnel"
 TABLES = REPO / "studies" / "tunnel"
@@ -41,15 +42,7 @@ def cases():
     rows = study.read_table(TABLES / "release_rate.table")
     seeds = {r["seed"] for r in rows}
     rows += [r for r in study.read_table(TABLES / "support.table") if r["seed"] in seeds]
-    seen, out = set(), []
-    for r in rows:
-        name = study.case_name(r)
-        data = study.load_result(name)
-        if data is None or name in seen:
-            continue
-        seen.add(name)
-        out.append((r, data))
-    return out
+    return stored_cases(rows)
 
 
 def main():

@@ -43,7 +43,8 @@ import pandas as pd  # noqa: E402
 from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
 from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
 from yade_scripts.tunnel import study  # noqa: E402
-from yade_scripts.tunnel.readings import bolt_model, reference_key, release_at  # noqa: E402
+from yade_scripts.tunnel.readings import (bolt_model, reference_key, release_at,  # noqa: E402
+                                          stored_cases)
 
 OUT = REPO / "results" / "tunnel"
 TABLES = REPO / "studies" / "tunnel"
@@ -61,23 +62,13 @@ NOISE_TABLE = "bolt_mass"
 SEED_MARKERS = {1: "o", 2: "s", 3: "^"}
 
 
-def stored(rows):
-    """(row, stored case) for the rows whose case has run."""
-    out = []
-    for r in rows:
-        data = study.load_result(study.case_name(r))
-        if data is not None:
-            out.append((r, data))
-    return out
-
-
 def unsupported_cases() -> dict:
     """reference_key -> the stored unsupported case, over every table."""
     refs = {}
     for table in sorted(TABLES.glob("*.table")):
         if table.stem == "grc_check":
             continue
-        for r, data in stored([r for r in study.read_table(table) if r["support"] == "none"]):
+        for r, data in stored_cases([r for r in study.read_table(table) if r["support"] == "none"]):
             refs.setdefault(reference_key(r), data)
     return refs
 
@@ -100,7 +91,7 @@ def readings() -> pd.DataFrame:
     refs = unsupported_cases()
     records = []
     for name, column, _ in STUDIES + ((NOISE_TABLE, "bolt_mass_factor", ""),):
-        for r, data in stored(study.read_table(TABLES / f"{name}.table")):
+        for r, data in stored_cases(study.read_table(TABLES / f"{name}.table")):
             if r["support"] != "bolts":
                 continue
             rec = reading(name, r, data, refs.get(reference_key(r)))

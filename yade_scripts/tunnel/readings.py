@@ -7,7 +7,7 @@ a report can grow here without changing the code that every stored case records.
 """
 from __future__ import annotations
 
-from .study import DEFAULT_RELEASE_TIME_S
+from . import run, study
 
 
 def release_at(data: dict, lam: float) -> dict:
@@ -37,10 +37,23 @@ def reference_key(row: dict) -> tuple:
     overburden (m), the packing seed, the release time (s per unit lambda), the particle
     size (m; 0 = the material's) and lambda at installation (-). The release pauses at
     lambda_install for the stage's equilibrium (about 600 steps at 0.3 in the basic case),
-    and an unsupported case always pauses at 0.3 (``run.lambda_install``: its row's value
-    is not used), so a case installed at 0.9 reads 1.6% below it at lambda 0.6, before any
+    where ``run.lambda_install`` says: an unsupported case at 0.3, whatever its row says, so a case installed at 0.9 reads 1.6% below it at lambda 0.6, before any
     bolt exists. A bolted case installed elsewhere than 0.3 has no unsupported case on its
     path yet: its key matches none."""
     return (float(row["overburden_m"]), int(row["seed"]),
-            float(row.get("release_time_s", DEFAULT_RELEASE_TIME_S)),
-            float(row.get("mean_diameter_m", 0.0) or 0.0), float(row["lambda_install"]))
+            float(row.get("release_time_s", study.DEFAULT_RELEASE_TIME_S)),
+            float(row.get("mean_diameter_m", 0.0) or 0.0),
+            float(run.lambda_install(study.case_from_row(row))))
+
+
+def stored_cases(rows) -> list:
+    """(row, stored case) for each table row whose case has run, each case once (the basic
+    case stands in several rows)."""
+    seen, out = set(), []
+    for r in rows:
+        name = study.case_name(r)
+        data = None if name in seen else study.load_result(name)
+        if data is not None:
+            seen.add(name)
+            out.append((r, data))
+    return out

@@ -3,7 +3,7 @@ case reached, never before it, and a bolted case is paired only with the unsuppo
 of the same ground and release."""
 import pytest
 
-from yade_scripts.tunnel import readings
+from yade_scripts.tunnel import readings, study
 
 CURVE = [{"lambda": lam, "crown_inward_m": 0.1 + lam, "mean_inward_m": lam / 2.0, "iter": i}
          for i, lam in enumerate((0.0, 0.29999999999, 0.35, 0.6, 0.9, 1.0))]
@@ -32,11 +32,21 @@ def test_bolt_model_of_old_unsupported_and_rigid_cases():
 
 
 def test_reference_key_pairs_the_same_ground_and_release_only():
-    bolted = {"overburden_m": 86.0, "seed": 2, "release_time_s": 12.0, "mean_diameter_m": 0.0,
-              "lambda_install": 0.3, "support": "bolts", "n_bolts": 7}
-    none = {"overburden_m": 86.0, "seed": 2, "lambda_install": 0.3,
-            "support": "none"}   # defaults: 12 s, 0
+    rows = study.read_table(study.REPO / "studies" / "tunnel" / "support.table")
+    bolted = next(r for r in rows if r["support"] == "bolts" and r["seed"] == 2)
+    none = next(r for r in rows if r["support"] == "none" and r["seed"] == 2)
     assert readings.reference_key(bolted) == readings.reference_key(none)
     for change in ({"seed": 3}, {"overburden_m": 100.0}, {"release_time_s": 48.0},
                    {"mean_diameter_m": 1.0}, {"lambda_install": 0.9}):
         assert readings.reference_key({**bolted, **change}) != readings.reference_key(none)
+
+
+def test_reference_key_of_an_unsupported_row_is_where_it_pauses_not_what_it_says():
+    # An unsupported case pauses at the default installation whatever its row says
+    # (run.lambda_install): a row "at 0.9" is the 0.3 case, and pairs with no bolts at 0.9.
+    rows = study.read_table(study.REPO / "studies" / "tunnel" / "support.table")
+    none = next(r for r in rows if r["support"] == "none" and r["seed"] == 1)
+    bolted = next(r for r in rows if r["support"] == "bolts" and r["seed"] == 1)
+    said_09 = dict(none, lambda_install=0.9)
+    assert readings.reference_key(said_09) == readings.reference_key(none)
+    assert readings.reference_key(said_09) != readings.reference_key(dict(bolted, lambda_install=0.9))
