@@ -4,7 +4,7 @@
 TUNNEL_TABLES := $(wildcard studies/tunnel/*.table)
 # In this order: the key cases first, the 1 m resolution case (44,000 particles) last.
 TUNNEL_STUDIES := support shallow length number overburden friction normal_stiffness shear_stiffness \
-                  lambda_install bolt_mass bolt_stiffness release_rate resolution
+                  lambda_install bolt_mass bolt_stiffness release_rate timestep resolution
 
 .PHONY: tunnel tunnel-cases grc-check
 

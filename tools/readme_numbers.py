@@ -407,8 +407,9 @@ def tunnel_trends() -> str:
         lines.append(f"| {r['study']} | {value} | {r['seed']} | " + " | ".join(changes)
                      + f" | {'settled' if r['final_settled'] else 'moving'} | "
                      f"{r['wall_max_m']:.2f} | {r['git_revision']} |")
-    lines.append("\nno reference: installed elsewhere than at lambda 0.3, the case pauses there, "
-                 "and no unsupported case pauses anywhere but at 0.3 (readings.reference_key).")
+    if rows[[f"crown_change_at_{x:g}" for x in lams]].isna().any(axis=None):
+        lines.append("\nno reference: the unsupported case of the same ground, release and "
+                     "pause (readings.reference_key) is not stored.")
     return "\n".join(lines)
 
 

@@ -123,7 +123,7 @@ def grc():
 
 def collect():
     import json
-    from yade_scripts.tunnel import closed_form, study
+    from yade_scripts.tunnel import readings, study
     rock = load_material(BASE)
     rows = []
     for name in (BASE, DUCTILE):
@@ -141,17 +141,10 @@ def collect():
         if not f.exists():
             continue
         data = json.loads(f.read_text())
-        p0 = data["parameters"]["hydrostatic_stress_Pa"]
-        radius = 0.5 * data["parameters"]["geometry"]["tunnel_diameter_m"]
-        ground = closed_form.from_material(rock, p0, radius)
         sr = data["stages"]["support_and_release"]
         wall = study.case_wall(data)
-        for pt in data["grc_points"]:
-            analytic = ground.convergence_m((1 - pt["lambda"]) * p0)
-            rows.append({"part": "grc_86m", "material": name, "lambda": pt["lambda"],
-                         "dem_mean_inward_m": pt["mean_inward_m"],
-                         "closed_form_m": analytic,
-                         "dem_over_closed_form": pt["mean_inward_m"] / analytic,
+        for pt in readings.against_closed_form(data, rock):
+            rows.append({"part": "grc_86m", "material": name, **pt,
                          "final_converged": sr["final_converged"],
                          "final_wall_speed_m_per_s": sr["final_wall_speed_m_per_s"],
                          "cracked_radius_m": data["summary"].get("cracked_radius_m"),

@@ -64,7 +64,7 @@ def run():
 
 def collect():
     from yade_scripts.rock.materials import load_material
-    from yade_scripts.tunnel import closed_form, study
+    from yade_scripts.tunnel import readings, study
     rock = load_material("tunnel_rock")
     cases = [(12.0, study.CASES_DIR / f"grc_ob{OVERBURDEN_M:g}_s{SEED}.json")]
     cases += [(t, OUT / f"{case_for(t).name}.json") for t in RELEASE_TIMES_S]
@@ -73,16 +73,10 @@ def collect():
         if not f.exists():
             continue
         data = json.loads(f.read_text())
-        p0 = data["parameters"]["hydrostatic_stress_Pa"]
-        ground = closed_form.from_material(
-            rock, p0, 0.5 * data["parameters"]["geometry"]["tunnel_diameter_m"])
         final = data["stages"]["support_and_release"]
         wall = study.case_wall(data)
-        for pt in data["grc_points"]:
-            analytic = ground.convergence_m((1 - pt["lambda"]) * p0)
-            rows.append({"release_time_s": release_time_s, "lambda": pt["lambda"],
-                         "dem_mean_inward_m": pt["mean_inward_m"], "closed_form_m": analytic,
-                         "dem_over_closed_form": pt["mean_inward_m"] / analytic,
+        for pt in readings.against_closed_form(data, rock):
+            rows.append({"release_time_s": release_time_s, **pt,
                          "final_settled": wall["settled"],
                          "final_wall_speed_m_per_s": final["final_wall_speed_m_per_s"],
                          "final_steps": final["final_equilibrium_steps"],

@@ -5,12 +5,12 @@ Why. Every tunnel case runs at half the scene's stable limit (``StageControl.tim
 interface's, the rigid bolt's mass rule; ``common.guards``). Nothing has yet shown that
 this step is small enough (the answer should not move when it is halved), nor how much
 larger it could be (a case is 31,000-40,000 steps, and the 5-minute goal of item 7 needs
-fewer). On the full scene the question cannot be asked yet: its ground ramps gravity
-over a count of steps (``tunnel.ground.GRAVITY_RAMP_STEPS``), so at half the step it loads
-in half the time, and at 86 m that ran away (results/tunnel/README.md). The reduced scene
-of ``make demo`` can: its domain's fundamental period (4 H / c_p, about 1.2 s for 80 m) is
-short beside its ramp even at a quarter of the step, so a change of step there changes
-the step and nothing else that matters.
+fewer). The reduced scene of ``make demo`` asks it cheaply. The ground's ramp takes one
+simulated time at every step (``tunnel.ground.ramp_steps``: 4000 steps at the default,
+8000 at half of it), so a change of step changes the step and nothing else. (The full
+scene asks it too, in studies/tunnel/timestep.table; when the ramp was 4000 steps at
+any step, half the step loaded in half the time, and at 86 m that ran away,
+results/tunnel/README.md.)
 
 Method.
   The reduced tunnel (``tunnel.presets``: 80 m domain of tunnel_rock at 2 m particles,
@@ -97,13 +97,8 @@ def run(safeties):
             print(f"{case.name}: {result.summary} ({time.time() - started:.0f} s)", flush=True)
 
 
-def _release_at(data, lam):
-    """The first record of the release curve at or past lambda (the curve's own grid)."""
-    return next(r for r in data["release_curve"] if r["lambda"] >= lam - 1e-9)
-
-
 def collect():
-    from yade_scripts.tunnel import study
+    from yade_scripts.tunnel import readings, study
     rows = []
     for f in sorted(OUT.glob("*.json")):
         data = json.loads(f.read_text())
@@ -115,7 +110,7 @@ def collect():
             rows.append({**row, "final_state": f"failed{at}: {data['failure']}"})
             continue
         for lam in LAMBDAS:
-            r = _release_at(data, lam)
+            r = readings.release_at(data, lam)
             row[f"crown_at_{lam:g}_m"] = r["crown_inward_m"]
             row[f"mean_at_{lam:g}_m"] = r["mean_inward_m"]
         wall = study.case_wall(data)

@@ -14,9 +14,9 @@ normal_stiffness, shear_stiffness, lambda_install) whose case is stored: the cro
 inward displacement at lambda = 0.6, 0.9 and 1 (`tunnel.readings.release_at`) and its
 change against the unsupported case with the same `readings.reference_key`: the same
 overburden, seed, release rate and lambda at installation (the release pauses there for
-the stage's equilibrium; an unsupported case pauses at 0.3 whatever its row says, so the
-lambda_install study's cases at 0, 0.6 and 0.9 have no reference yet and read nan: their
-crown is in release_trends.csv as measured). The bolt
+the stage's equilibrium, and an unsupported row pauses at its own lambda_install:
+lambda_install.table has one at each; a case whose reference is not stored reads nan, its
+crown in release_trends.csv as measured). The bolt
 model is each case's own record: rigid (the rerun's model) drawn filled, bonded (cases
 from before the twelfth session's rerun, `tools/stale.py` calls them stale) hollow. What
 one case can resolve: the basic case of seed 1 and its four bolt-mass variants (x1/4,
@@ -133,9 +133,8 @@ def draw(t: pd.DataFrame, lam: float):
               f"({noise.min():+.1f} to {noise.max():+.1f}%; n = {len(noise)}).\n\n"
               "Against the unsupported case of the same\n"
               "overburden, seed, release rate and lambda\n"
-              "at installation (the release pauses there;\n"
-              "unsupported cases pause at 0.3 only, so\n"
-              "lambda_install 0, 0.6, 0.9 have no reference).", va="top", fontsize=10)
+              "at installation (the release pauses there,\n"
+              "with bolts or without).", va="top", fontsize=10)
     fig.suptitle(f"Along the release, lambda = {lam:g}: the crown's convergence with bolts "
                  "against without (86 m, 7 bolts of 8 m, mu 0.83, k_n 2e8, k_s 9e7, "
                  "installed at 0.3, unless varied)")

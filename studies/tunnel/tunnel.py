@@ -22,7 +22,7 @@ Method.
   forces released as (1 - lambda) while lambda goes from 0 at 12 s per unit, to
   lambda_install (0.3: bolts at the face, yade_scripts/tunnel/parameters.LAMBDA_INSTALL),
   then cycled until the unbalanced-force ratio is below 1e-2 (an unsupported case pauses
-  there too, so both follow one path).
+  at its row's lambda_install too, so that each bolted case has a reference on its path).
   Stage 3, bolts: 7 radial bolts, 8 m, 0.3 m balls (Table 2 body and interface), spread
   evenly over the crown and sidewalls from -15 to 195 deg whatever their number, laid from
   the wall into the rock, coupled by the PIM; a 2D bolt stands for a row of bolts at 1 m
@@ -48,8 +48,11 @@ Studies (one yade-batch table each, studies/tunnel/<study>.table): support (none
   interface friction 0.5-1.83, normal stiffness 1e8-9e9 N/m^3, shear stiffness 1e7-9e7
   N/m^3, lambda_install 0-0.9; the time-step means: the bolt mass factor, and the
   bonded bolt's stiffness cap; the release rate (12 and 24 s per unit lambda: quasi-static?); the
-  resolution (1.9 m and 1 m particles, about 11,000 and 44,000). The basic and unsupported cases and each study's lowest and highest value
-  run at seeds 1-3.
+  resolution (1.9 m and 1 m particles, about 11,000 and 44,000); the time step (0.25, 0.5
+  and 0.8 of the scene's stable limit, unsupported and basic: is half the limit small
+  enough, and would 0.8 do?). The basic and unsupported cases and each study's lowest and highest value
+  run at seeds 1-3; the lambda_install study has an unsupported case paused at each
+  lambda_install, the reference of the bolts installed there.
 
 Run a table:   yade-batch -j2 studies/tunnel/length.table studies/tunnel/tunnel.py
 its cases in turn: yade-double -n -j1 -x studies/tunnel/tunnel.py run length [--vtk] [--rerun]
@@ -87,6 +90,7 @@ STUDIES = {
     "bolt_stiffness": ("bolt_stiffness_cap", "N/m per m", "bolt contact stiffness cap"),
     "release_rate": ("release_time_s", "s", "release time per unit lambda"),
     "resolution": ("mean_diameter_m", "m", "mean particle diameter (0: 1.9 m)"),
+    "timestep": ("timestep_safety", "-", "time step over its stable limit"),
 }
 KEY_CASES = ("support", "shallow")
 """Studies whose cases get their own figures (deformation, cracks, bolts)."""
@@ -122,7 +126,8 @@ def collect():
             used.append(data)
             rows.append(study.summary_row(name, data))
             perimeter[data["name"]] = study.perimeter_rows(data)
-            label = row["support"] if name == "overburden" else ""
+            # Bolted and unsupported rows of a study (e.g. its references): one series each.
+            label = row["support"] if column != "support" else ""
             value = row[column]
             group = series.setdefault(label, {})
             group.setdefault(value, []).append(data)
@@ -161,9 +166,11 @@ def main(argv):
                                   overburden_m=86.0, mu=0.83, kn=2e8, ks=9e7,
                                   lambda_install=0.3, seed=1, bolt_mass_factor=1.0,
                                   bolt_stiffness_cap=1.6e10, release_time_s=12.0,
-                                  mean_diameter_m=0.0, bolt_model="rigid", noTableOk=False)
+                                  mean_diameter_m=0.0, bolt_model="rigid",
+                                  **study.OPTIONAL_COLUMNS, noTableOk=False)
         from yade.params import table as p
-        run_row({c: getattr(p, c) for c in study.COLUMNS}, vtk="--vtk" in argv)
+        run_row({c: getattr(p, c) for c in [*study.COLUMNS, *study.OPTIONAL_COLUMNS]},
+                vtk="--vtk" in argv)
         return
     if argv and argv[0] == "run":
         for row in study.read_table(TABLES / f"{argv[1]}.table"):

@@ -6,7 +6,7 @@ Geostatic ground (``TunnelCase.hydrostatic_stress_Pa`` None)
     the ground starts stress-free), particle density so that the slab weighs what the
     rock does (``parameters``); the base row fixed, the side columns on rollers (x
     blocked), the surface free.
-  * Gravity is ramped on over GRAVITY_RAMP_STEPS (a sudden load would ring and overshoot
+  * Gravity is ramped on over a fixed time (``ramp_steps``; a sudden load would ring and overshoot
     the static stress), then the ground is cycled with local damping until the
     unbalanced-force ratio (``common.equilibrium``) is below the geostatic criterion and
     the vertical stress at mid-depth, the contact forces across a horizontal line over the
@@ -44,14 +44,27 @@ from ..common.guards import EnergyWatch
 from ..rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor
 from ..rock.materials import load_material
 from ..rock.specimen import SpecimenSpec, cache_dir, generate_packing
-from .parameters import TunnelCase
+from .parameters import StageControl, TunnelCase
 
 GROUND_VERSION = 1
 """Bumped when the procedure changes, so saved states of an older one are not reused."""
 GRAVITY_RAMP_STEPS = 4000
-"""Steps over which gravity (or the hydrostatic stress) is ramped on: about two periods
-of the domain's fundamental vertical mode (4 H / c_p = 2.6 s for 192 m of tunnel_rock)."""
+"""Steps over which gravity (or the hydrostatic stress) is ramped on at the default time
+step (``StageControl().timestep_safety``): about two periods of the domain's fundamental
+vertical mode (4 H / c_p = 2.6 s for 192 m of tunnel_rock; 4000 steps of 1.27e-3 s)."""
 RAMP_INCREMENTS = 20
+
+
+def ramp_steps(timestep_safety: float) -> int:
+    """Steps of the ramp at this safety factor (-): GRAVITY_RAMP_STEPS at the default, more
+    at a smaller step, so that the ramp takes the same simulated time (the step is the
+    safety times the scene's stable limit) and a time-step check changes the step only.
+    (Fixed in steps, half the step loaded in half the time, and at 86 m that ran away.)
+    A multiple of RAMP_INCREMENTS."""
+    if not (isinstance(timestep_safety, (int, float)) and timestep_safety > 0.0):
+        raise ValueError(f"timestep_safety must be > 0 (-), got {timestep_safety!r}")
+    per = GRAVITY_RAMP_STEPS * StageControl().timestep_safety / timestep_safety
+    return RAMP_INCREMENTS * max(1, round(per / RAMP_INCREMENTS))
 
 
 @dataclass
@@ -92,7 +105,8 @@ def ground_key(case: TunnelCase) -> str:
                "bulk_density": case.bulk_density_kg_m3, "gravity": case.gravity_m_per_s2,
                "hydrostatic": case.hydrostatic_stress_Pa, "damping": c.damping,
                "safety": c.timestep_safety, "geostatic": dataclasses.asdict(c.geostatic),
-               "stress_tolerance": c.geostatic_stress_tolerance, "ramp": GRAVITY_RAMP_STEPS}
+               "stress_tolerance": c.geostatic_stress_tolerance,
+               "ramp": ramp_steps(c.timestep_safety)}
     text = json.dumps(payload, sort_keys=True, default=float)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
@@ -209,6 +223,7 @@ def build(case: TunnelCase, progress=None) -> Ground:
     membrane = _membrane(ids, W, H, d) if hydro is not None else []
     if hydro is not None:
         roller_sides(ids, d)
+    n_ramp = ramp_steps(case.control.timestep_safety)
     for k in range(1, RAMP_INCREMENTS + 1):
         share = k / RAMP_INCREMENTS
         if hydro is None:
@@ -221,11 +236,10 @@ def build(case: TunnelCase, progress=None) -> Ground:
                 corner[i] = (fx + f * inward[0], fy + f * inward[1])
             for i, (fx, fy) in corner.items():
                 O.forces.setPermF(i, (fx, fy, 0.0))
-        O.run(GRAVITY_RAMP_STEPS // RAMP_INCREMENTS, True)
+        O.run(n_ramp // RAMP_INCREMENTS, True)
         watch.raise_if_tripped()
         if progress is not None:
-            progress.update("stage 1 ramp", k * GRAVITY_RAMP_STEPS // RAMP_INCREMENTS,
-                            GRAVITY_RAMP_STEPS)
+            progress.update("stage 1 ramp", k * n_ramp // RAMP_INCREMENTS, n_ramp)
     forces = {}
     for i, inward, length in membrane:   # a corner particle may carry two sides' forces
         f = hydro * length * t
@@ -249,7 +263,7 @@ def build(case: TunnelCase, progress=None) -> Ground:
                             watch=watch, progress=progress, stage="stage 1 equilibrium")
     O.engines = [e for e in O.engines if e.label != "ground_watch"]
     surface = _surface_y(ids, d) if hydro is None else H
-    record = {"steps": GRAVITY_RAMP_STEPS + eq["steps"], "unbalanced_ratio": eq["ratio"],
+    record = {"steps": n_ramp + eq["steps"], "unbalanced_ratio": eq["ratio"],
               "history": eq["history"], "particles": int(len(ids)), "dt_s": O.dt,
               "particle_density_kg_m3": rho, "surface_y_m": surface,
               "packing_hash": packing.content_hash(), "wall_s": time.time() - started,

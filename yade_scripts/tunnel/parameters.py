@@ -281,6 +281,11 @@ class TunnelCase:
     hydrostatic_stress_Pa (Pa): None for the geostatic ground under gravity; a value for
         the closed-form check: no gravity, this stress on all four sides (K0 = 1), the
         tunnel at the domain's centre.
+    release_pause_lambda (-): where the release pauses and cycles to the stage criterion
+        (``StageControl.stage_equilibrium``) before it goes on to lambda = 1. With bolts it
+        is their lambda_install (None, or that value); without, None pauses at
+        LAMBDA_INSTALL, and a value lets an unsupported case follow the path of a bolted
+        case installed there, its like-for-like reference.
     """
     geometry: TunnelGeometry = field(default_factory=TunnelGeometry.paper)
     bolts: BoltPattern | None = field(default_factory=BoltPattern)
@@ -290,6 +295,7 @@ class TunnelCase:
     hydrostatic_stress_Pa: float | None = None
     control: StageControl = StageControl()
     name: str = "case"
+    release_pause_lambda: float | None = None
 
     def __post_init__(self):
         require_positive("bulk_density_kg_m3", self.bulk_density_kg_m3, "kg/m^3")
@@ -298,6 +304,21 @@ class TunnelCase:
             require_positive("hydrostatic_stress_Pa", self.hydrostatic_stress_Pa, "Pa")
         if not self.name or any(c in self.name for c in "/ "):
             raise ValueError(f"name must be a file-name-safe word, got {self.name!r}")
+        lam = self.release_pause_lambda
+        if lam is not None:
+            if not (isinstance(lam, (int, float)) and 0.0 <= lam <= 1.0):
+                raise ValueError(f"release_pause_lambda must be in [0, 1] (-), got {lam!r}")
+            if self.bolts is not None and lam != self.bolts.lambda_install:
+                raise ValueError(f"release_pause_lambda ({lam} -) must be the bolts' "
+                                 f"lambda_install ({self.bolts.lambda_install} -) or None: "
+                                 f"a bolted case pauses where its bolts go in")
+
+    def pause_lambda(self) -> float:
+        """Where the release pauses (-): the bolts' installation, or release_pause_lambda,
+        or LAMBDA_INSTALL."""
+        if self.bolts is not None:
+            return self.bolts.lambda_install
+        return LAMBDA_INSTALL if self.release_pause_lambda is None else self.release_pause_lambda
 
     def replace(self, **changes) -> "TunnelCase":
         return dataclasses.replace(self, **changes)

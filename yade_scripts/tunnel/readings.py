@@ -35,15 +35,38 @@ def bolt_model(data: dict) -> str:
 def reference_key(row: dict) -> tuple:
     """What a bolted row shares with the unsupported case it is compared with: the
     overburden (m), the packing seed, the release time (s per unit lambda), the particle
-    size (m; 0 = the material's) and lambda at installation (-). The release pauses at
-    lambda_install for the stage's equilibrium (about 600 steps at 0.3 in the basic case),
-    where ``run.lambda_install`` says: an unsupported case at 0.3, whatever its row says, so a case installed at 0.9 reads 1.6% below it at lambda 0.6, before any
-    bolt exists. A bolted case installed elsewhere than 0.3 has no unsupported case on its
-    path yet: its key matches none."""
+    size (m; 0 = the material's), the time step's safety factor (-) and the lambda at
+    which the release pauses (-; ``run.lambda_install``). The release pauses there for the
+    stage's equilibrium (about 600 steps at 0.3 in the basic case), and that pause alone
+    moves the crown: an unsupported case paused at 0.3 reads 1.6% below one paused at 0.9
+    at lambda 0.6 (measured before 2026-12-23's fix, when every unsupported case paused at
+    0.3). So an unsupported row pauses at its own lambda_install, and pairs with the
+    bolted rows installed there."""
     return (float(row["overburden_m"]), int(row["seed"]),
             float(row.get("release_time_s", study.DEFAULT_RELEASE_TIME_S)),
             float(row.get("mean_diameter_m", 0.0) or 0.0),
+            float(row.get("timestep_safety", study.OPTIONAL_COLUMNS["timestep_safety"])),
             float(run.lambda_install(study.case_from_row(row))))
+
+
+def against_closed_form(data: dict, material) -> list:
+    """The ground reaction curve of a stored hydrostatic case against the Mohr-Coulomb
+    closed form of ``material`` (``closed_form.from_material``) at the same support
+    pressure (1 - lambda) p0: one {lambda, dem_mean_inward_m, closed_form_m,
+    dem_over_closed_form} per recorded stage (m, m, -)."""
+    from . import closed_form
+    p = data["parameters"]
+    p0 = p["hydrostatic_stress_Pa"]
+    if p0 is None:
+        raise ValueError(f"case {data.get('name')!r} is not hydrostatic: no closed form")
+    ground = closed_form.from_material(material, p0, 0.5 * p["geometry"]["tunnel_diameter_m"])
+    out = []
+    for pt in data["grc_points"]:
+        analytic = ground.convergence_m((1 - pt["lambda"]) * p0)
+        out.append({"lambda": pt["lambda"], "dem_mean_inward_m": pt["mean_inward_m"],
+                    "closed_form_m": analytic,
+                    "dem_over_closed_form": pt["mean_inward_m"] / analytic})
+    return out
 
 
 def stored_cases(rows) -> list:

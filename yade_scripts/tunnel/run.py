@@ -28,7 +28,7 @@ from ..common.equilibrium import movable, run_to_equilibrium
 from ..common.guards import EnergyWatch, check_timestep, stable_timestep_s
 from ..common.progress import Progress
 from . import bolting, excavation, ground as ground_stage, measure, settling
-from .parameters import LAMBDA_INSTALL, TunnelCase
+from .parameters import TunnelCase
 
 GRC_LAMBDAS = (0.2, 0.4, 0.6, 0.8, 0.9)
 """Releases at which the closed-form check records a point of the ground reaction curve
@@ -52,9 +52,10 @@ class TunnelResult:
 
 
 def lambda_install(case: TunnelCase) -> float:
-    """Where the release pauses: at the bolts' installation, or (no support) at the
-    default installation release, so both follow the same path."""
-    return case.bolts.lambda_install if case.bolts is not None else LAMBDA_INSTALL
+    """Where the release pauses: at the bolts' installation, or (no support) where the
+    case says (``TunnelCase.pause_lambda``), so that a reference follows its bolted
+    case's path."""
+    return case.pause_lambda()
 
 
 def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None,

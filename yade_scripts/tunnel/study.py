@@ -7,7 +7,10 @@ case shared by several studies (the basic case is in all of them) runs once:
   study support n_bolts length_m overburden_m mu kn ks lambda_install seed bolt_mass_factor
   bolt_stiffness_cap release_time_s mean_diameter_m bolt_model
 (mean_diameter_m 0: the calibrated material's particle size; bolt_model 'rigid' or
-'bonded', ``parameters.BOLT_MODELS``; bolt_stiffness_cap acts on bonded bolts only.)
+'bonded', ``parameters.BOLT_MODELS``; bolt_stiffness_cap acts on bonded bolts only;
+lambda_install of an unsupported row is where its release pauses, so that it is the
+reference of the bolted cases installed there.) A table may add the columns of
+OPTIONAL_COLUMNS after these (timestep_safety: O.dt over the scene's stable limit, -).
 Stored per case (results/tunnel/cases/<name>.json, small, committed): summary, stages,
 ground record, perimeter displacement, release curve, bolts (axial force, slip), crack
 counts and ring profile, provenance; heavy arrays (displacement field, crack positions)
@@ -32,6 +35,8 @@ COLUMNS = ["study", "support", "n_bolts", "length_m", "overburden_m", "mu", "kn"
            "lambda_install", "seed", "bolt_mass_factor", "bolt_stiffness_cap",
            "release_time_s", "mean_diameter_m", "bolt_model"]
 DEFAULT_RELEASE_TIME_S = StageControl().release_time_per_unit_s
+OPTIONAL_COLUMNS = {"timestep_safety": StageControl().timestep_safety}
+"""Columns a table may add after COLUMNS, with the value a row without them has."""
 SUMMARY_COLUMNS = ["study", "case", "support", "n_bolts", "length_m", "overburden_m", "mu",
                    "kn", "ks", "lambda_install", "seed", "max_inward_m", "mean_inward_m",
                    "crown_inward_m", "max_bolt_force_N", "cracks", "particles", "steps",
@@ -65,6 +70,9 @@ def case_name(row: dict) -> str:
         base += f"_rel{float(row['release_time_s']):g}"
     if float(row.get("mean_diameter_m", 0.0) or 0.0) > 0.0:
         base += f"_d{float(row['mean_diameter_m']):g}"
+    safety = float(row.get("timestep_safety", OPTIONAL_COLUMNS["timestep_safety"]))
+    if safety != OPTIONAL_COLUMNS["timestep_safety"]:
+        base += f"_ts{safety:g}"
     return f"{base}_s{int(row['seed'])}".replace("+", "")
 
 
@@ -80,7 +88,10 @@ def case_from_row(row: dict, control: StageControl | None = None, **geometry) ->
     release = float(row.get("release_time_s", DEFAULT_RELEASE_TIME_S))
     if release != control.release_time_per_unit_s:
         control = dataclasses.replace(control, release_time_per_unit_s=release)
-    bolts = None
+    safety = float(row.get("timestep_safety", OPTIONAL_COLUMNS["timestep_safety"]))
+    if safety != control.timestep_safety:
+        control = dataclasses.replace(control, timestep_safety=safety)
+    bolts, pause = None, None
     if row["support"] == "bolts":
         base = BoltPattern()
         interface = dataclasses.replace(base.interface,
@@ -94,9 +105,12 @@ def case_from_row(row: dict, control: StageControl | None = None, **geometry) ->
             bolt_density_factor=float(row.get("bolt_mass_factor", 1.0)),
             axial_stiffness_cap_N_per_m=float(row.get("bolt_stiffness_cap",
                                                       BOLT_STIFFNESS_CAP_N_PER_M)))
-    elif row["support"] != "none":
+    elif row["support"] == "none":
+        pause = float(row["lambda_install"])  # the reference of bolts installed there
+    else:
         raise ValueError(f"support must be 'bolts' or 'none', got {row['support']!r}")
-    return TunnelCase(geometry=g, bolts=bolts, control=control, name=case_name(row))
+    return TunnelCase(geometry=g, bolts=bolts, control=control, name=case_name(row),
+                      release_pause_lambda=pause)
 
 
 def read_table(path) -> list:
@@ -105,9 +119,18 @@ def read_table(path) -> list:
     lines = [ln.split() for ln in open(path).read().splitlines()
              if ln.strip() and not ln.lstrip().startswith("#")]
     header, body = lines[0], lines[1:]
-    if header != COLUMNS:
-        raise ValueError(f"{path}: columns must be {COLUMNS}, got {header}")
-    return [{k: ast.literal_eval(v) for k, v in zip(header, r)} for r in body]
+    extra = header[len(COLUMNS):]
+    if header[:len(COLUMNS)] != COLUMNS or any(c not in OPTIONAL_COLUMNS for c in extra):
+        raise ValueError(f"{path}: columns must be {COLUMNS}, then any of "
+                         f"{list(OPTIONAL_COLUMNS)}, got {header}")
+    rows = []
+    for r in body:
+        if len(r) != len(header):
+            raise ValueError(f"{path}: a row has {len(r)} values for {len(header)} columns: "
+                             f"{' '.join(r)}")
+        row = {k: ast.literal_eval(v) for k, v in zip(header, r)}
+        rows.append({**{c: v for c, v in OPTIONAL_COLUMNS.items() if c not in row}, **row})
+    return rows
 
 
 def _jsonable(x):

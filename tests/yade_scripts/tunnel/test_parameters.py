@@ -106,3 +106,65 @@ def test_a_row_names_its_bolt_model_and_builds_it():
                     if t.name != "grc_check.table")  # unsupported: a table of its own
     models = {r["bolt_model"] for t in tables for r in study.read_table(t)}
     assert models == {"rigid", "bonded"}
+
+
+def test_the_release_pauses_at_the_bolts_or_where_an_unsupported_case_says():
+    """A bolted case pauses where its bolts go in; an unsupported one at LAMBDA_INSTALL,
+    or at its row's lambda_install (the reference of the bolts installed there)."""
+    from yade_scripts.tunnel import run, study
+    from yade_scripts.tunnel.parameters import LAMBDA_INSTALL
+    assert TunnelCase(bolts=BoltPattern(lambda_install=0.6)).pause_lambda() == 0.6
+    assert TunnelCase(bolts=None).pause_lambda() == LAMBDA_INSTALL
+    assert TunnelCase(bolts=None, release_pause_lambda=0.9).pause_lambda() == 0.9
+    rows = study.read_table(study.REPO / "studies" / "tunnel" / "lambda_install.table")
+    pauses = {(r["support"], r["lambda_install"]):
+              run.lambda_install(study.case_from_row(r)) for r in rows}
+    assert pauses[("none", 0.9)] == 0.9 and pauses[("none", 0.0)] == 0.0
+    assert pauses[("bolts", 0.9)] == 0.9
+    with pytest.raises(ValueError, match="release_pause_lambda.*\\[0, 1\\]"):
+        TunnelCase(bolts=None, release_pause_lambda=1.5)
+    with pytest.raises(ValueError, match="release_pause_lambda.*lambda_install"):
+        TunnelCase(bolts=BoltPattern(lambda_install=0.3), release_pause_lambda=0.6)
+
+
+def test_a_table_may_add_the_time_step_column():
+    """timestep_safety (-) is optional: a row without it has the default, and a row with
+    another value is a case of its own, run at that step."""
+    from yade_scripts.tunnel import study
+    from yade_scripts.tunnel.parameters import StageControl
+    rows = study.read_table(study.REPO / "studies" / "tunnel" / "timestep.table")
+    assert {r["timestep_safety"] for r in rows} == {0.5, 0.25, 0.8}
+    base = next(r for r in study.read_table(study.REPO / "studies" / "tunnel" /
+                                            "support.table") if r["support"] == "bolts")
+    assert base["timestep_safety"] == StageControl().timestep_safety
+    half = next(r for r in rows if r["support"] == "bolts" and r["timestep_safety"] == 0.25)
+    assert study.case_name(half) == study.case_name(base).replace("_s1", "_ts0.25_s1")
+    assert study.case_from_row(half).control.timestep_safety == 0.25
+    assert study.case_name(dict(half, timestep_safety=0.5)) == study.case_name(base)
+
+
+def test_a_table_with_an_unknown_column_or_a_short_row_is_refused(tmp_path):
+    from yade_scripts.tunnel import study
+    header = " ".join(study.COLUMNS)
+    row = "'support' 'none' 0 0.0 86.0 0.0 0.0 0.0 0.3 1 1.0 16000000000.0 12.0 0.0 'rigid'"
+    bad = tmp_path / "bad.table"
+    bad.write_text(f"{header} damping\n{row} 0.5\n")
+    with pytest.raises(ValueError, match="columns must be"):
+        study.read_table(bad)
+    bad.write_text(f"{header} timestep_safety\n{row}\n")
+    with pytest.raises(ValueError, match="15 values for 16 columns"):
+        study.read_table(bad)
+
+
+def test_the_gravity_ramp_takes_one_time_whatever_the_step():
+    """At the default step the ramp is GRAVITY_RAMP_STEPS, as every stored case ran it; at
+    a smaller step, more steps of it, the same simulated time (the step is the safety
+    times the scene's stable limit)."""
+    from yade_scripts.tunnel import ground
+    assert ground.ramp_steps(0.5) == ground.GRAVITY_RAMP_STEPS
+    for safety in (0.25, 0.8, 0.3):
+        n = ground.ramp_steps(safety)
+        assert n % ground.RAMP_INCREMENTS == 0
+        assert n * safety == pytest.approx(ground.GRAVITY_RAMP_STEPS * 0.5, rel=0.01)
+    with pytest.raises(ValueError, match="timestep_safety"):
+        ground.ramp_steps(0.0)

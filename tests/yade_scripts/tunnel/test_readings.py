@@ -41,12 +41,14 @@ def test_reference_key_pairs_the_same_ground_and_release_only():
         assert readings.reference_key({**bolted, **change}) != readings.reference_key(none)
 
 
-def test_reference_key_of_an_unsupported_row_is_where_it_pauses_not_what_it_says():
-    # An unsupported case pauses at the default installation whatever its row says
-    # (run.lambda_install): a row "at 0.9" is the 0.3 case, and pairs with no bolts at 0.9.
+def test_reference_key_of_an_unsupported_row_is_where_it_pauses():
+    # An unsupported row pauses at its own lambda_install (TunnelCase.pause_lambda), so a
+    # row "at 0.9" is the reference of the bolts installed at 0.9 and of no other.
     rows = study.read_table(study.REPO / "studies" / "tunnel" / "support.table")
     none = next(r for r in rows if r["support"] == "none" and r["seed"] == 1)
     bolted = next(r for r in rows if r["support"] == "bolts" and r["seed"] == 1)
     said_09 = dict(none, lambda_install=0.9)
-    assert readings.reference_key(said_09) == readings.reference_key(none)
-    assert readings.reference_key(said_09) != readings.reference_key(dict(bolted, lambda_install=0.9))
+    assert readings.reference_key(said_09) != readings.reference_key(none)
+    assert readings.reference_key(said_09) == readings.reference_key(dict(bolted, lambda_install=0.9))
+    assert readings.reference_key(dict(none, timestep_safety=0.25)) != \
+        readings.reference_key(none)
