@@ -1,0 +1,108 @@
+"""Did a rerun reproduce its predecessor? Each stored tunnel case that differs from its
+committed version (git, REV, default HEAD) is compared on what it measured, not on its
+provenance or its wall time.
+
+    python3 tools/reproduced.py [--rev REV] [CASE_JSON ...]
+
+Why: a code change that keeps every earlier row's behaviour (e.g. 9931aa0) still stales
+every case by the provenance rule; its rerun should then give the same numbers to the
+last digit, and this says case by case whether it did. Prints one line per case:
+"identical" (every measured field equal), or the fields that differ with the largest
+relative difference among their numbers. Exit status 0 either way: a report, not a gate.
+"""
+import argparse
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+CASES = REPO / "results" / "tunnel" / "cases"
+MEASURED = ("summary", "perimeter", "release_curve", "bolts", "grc_points", "crack_counts")
+"""Fields of a stored case that hold what it measured (``tunnel.study.save_result``)."""
+TIMING = ("wall_s", "wall_time_s")
+"""Keys left out wherever they are (the run's wall time, not its physics)."""
+
+
+def _numbers(x, path=""):
+    """(path, value) of every leaf of a JSON value, wall times left out."""
+    if isinstance(x, dict):
+        for k, v in x.items():
+            if k not in TIMING:
+                yield from _numbers(v, f"{path}.{k}")
+    elif isinstance(x, list):
+        for i, v in enumerate(x):
+            yield from _numbers(v, f"{path}[{i}]")
+    else:
+        yield path, x
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
+def compare(old: dict, new: dict) -> dict:
+    """{field: largest relative difference (nan: not numbers, or a different shape)} for
+    each measured field that differs; {} when all are equal. The stage step counts
+    (``stages.*.steps``) count as measured: the same physics takes the same steps."""
+    out = {}
+    fields = [(f, old.get(f), new.get(f)) for f in MEASURED]
+    fields += [(f"stages.{s}.steps", old["stages"].get(s, {}).get("steps"),
+                new["stages"].get(s, {}).get("steps")) for s in new["stages"]]
+    for name, a, b in fields:
+        la, lb = list(_numbers(a)), list(_numbers(b))
+        if [p for p, _ in la] != [p for p, _ in lb]:
+            out[name] = float("nan")
+            continue
+        worst = 0.0
+        for (_, x), (_, y) in zip(la, lb):
+            if _same(x, y):
+                continue
+            if isinstance(x, (int, float)) and isinstance(y, (int, float)):
+                worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-300))
+            else:
+                worst = float("nan")
+                break
+        if worst != 0.0:
+            out[name] = worst
+    return out
+
+
+def committed(path: Path, rev: str) -> dict | None:
+    rel = path.resolve().relative_to(REPO)
+    r = subprocess.run(["git", "-C", str(REPO), "show", f"{rev}:{rel}"], capture_output=True,
+                       text=True)
+    return json.loads(r.stdout) if r.returncode == 0 else None
+
+
+def changed_cases(rev: str) -> list:
+    r = subprocess.run(["git", "-C", str(REPO), "diff", "--name-only", rev, "--",
+                        str(CASES.relative_to(REPO))], capture_output=True, text=True,
+                       check=True)
+    return [REPO / p for p in r.stdout.split() if p.endswith(".json")]
+
+
+def main(argv) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rev", default="HEAD")
+    ap.add_argument("cases", nargs="*", type=Path)
+    args = ap.parse_args(argv)
+    for path in args.cases or changed_cases(args.rev):
+        old = committed(path, args.rev)
+        new = json.loads(path.read_text())
+        if old is None:
+            print(f"{path.stem}: new (no committed version at {args.rev})")
+            continue
+        diff = compare(old, new)
+        what = "identical" if not diff else "differs: " + ", ".join(
+            f"{k} ({v:.2g})" for k, v in diff.items())
+        print(f"{path.stem}: {what} ({str(old.get('git_revision'))[:7]} -> "
+              f"{str(new.get('git_revision'))[:7]})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
