@@ -72,8 +72,12 @@ def compare(old: dict, new: dict) -> dict:
 
 
 def committed(path: Path, rev: str) -> dict | None:
-    rel = path.resolve().relative_to(REPO)
-    r = subprocess.run(["git", "-C", str(REPO), "show", f"{rev}:{rel}"], capture_output=True,
+    """The case file as committed at rev, in the checkout (or worktree) that holds it."""
+    top = subprocess.run(["git", "-C", str(path.resolve().parent), "rev-parse",
+                          "--show-toplevel"], capture_output=True, text=True, check=True)
+    root = Path(top.stdout.strip())
+    rel = path.resolve().relative_to(root)
+    r = subprocess.run(["git", "-C", str(root), "show", f"{rev}:{rel}"], capture_output=True,
                        text=True)
     return json.loads(r.stdout) if r.returncode == 0 else None
 
