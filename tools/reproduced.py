@@ -100,6 +100,9 @@ def main(argv) -> int:
         if old is None:
             print(f"{path.stem}: new (no committed version at {args.rev})")
             continue
+        if old == new:  # the file as committed: nothing was rerun, nothing to compare
+            print(f"{path.stem}: unchanged since {args.rev}")
+            continue
         diff = compare(old, new)
         what = "identical" if not diff else "differs: " + ", ".join(
             f"{k} ({v:.2g})" for k, v in diff.items())

@@ -27,7 +27,8 @@ Run:  /usr/bin/python3 studies/tunnel/trend_report.py     (seconds; no YADE)
 Writes results/tunnel/release_trends_lambda0.6.png and _lambda0.9.png, release_trends.csv (study, case, value, seed,
 bolt_model, git_revision, crown_at_<lambda>_m, unsupported_crown_at_<lambda>_m,
 crown_change_at_<lambda>: fraction, final_settled, wall_max_m) and
-release_trends_provenance.json.
+release_trends_provenance.json; release_pause_effect.csv: each unsupported case of lambda_install.table against
+the one paused at 0.3 on the same ground (the place of the pause alone, same columns).
 """
 import os
 import sys
@@ -43,6 +44,7 @@ import pandas as pd  # noqa: E402
 from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
 from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
 from yade_scripts.tunnel import study  # noqa: E402
+from yade_scripts.tunnel.parameters import LAMBDA_INSTALL  # noqa: E402
 from yade_scripts.tunnel.readings import (bolt_model, reference_key, release_at,  # noqa: E402
                                           stored_cases)
 
@@ -100,6 +102,21 @@ def readings() -> pd.DataFrame:
     return pd.DataFrame(records)
 
 
+def pause_effects(refs: dict) -> pd.DataFrame:
+    """The place of the pause alone: each stored unsupported case of lambda_install.table
+    against the unsupported case of the same ground paused at LAMBDA_INSTALL (0.3)."""
+    records = []
+    rows = [r for r in study.read_table(TABLES / "lambda_install.table") if r["support"] == "none"]
+    for r, data in stored_cases(rows):
+        base = refs.get(reference_key(dict(r, lambda_install=LAMBDA_INSTALL)))
+        if base is None or base["name"] == data["name"]:
+            continue
+        rec = reading("pause", r, data, base)
+        rec["value"] = float(r["lambda_install"])
+        records.append(rec)
+    return pd.DataFrame(records)
+
+
 def draw(t: pd.DataFrame, lam: float):
     col = f"crown_change_at_{lam:g}"
     noise = t[(t.study == NOISE_TABLE) & (t.seed == 1) & (t.bolt_model == "rigid")][col] * 100
@@ -149,6 +166,9 @@ def main():
         return
     t = t.sort_values(["study", "value", "seed"]).reset_index(drop=True)
     write_csv(OUT / "release_trends.csv", t)
+    pauses = pause_effects(unsupported_cases())
+    if not pauses.empty:
+        write_csv(OUT / "release_pause_effect.csv", pauses.sort_values(["value", "seed"]))
     write_json(OUT / "release_trends_provenance.json", provenance(
         {"cases": sorted(t.case.unique()), "revisions": sorted(t.git_revision.unique())}))
     for lam in FIGURE_LAMBDAS:
