@@ -676,18 +676,35 @@ def shear_lag() -> str:
 def interface_boundary() -> str:
     """The interface direct shear read from the boundary (results/interface/boundary.csv):
     each set of corrections and size at 0 deg, the range over its seeds; then the largest
-    change over the bolt directions of one packing (boundary_angles.csv)."""
+    change over the bolt directions of one packing (boundary_angles.csv).
+
+    The last column divides k_s / input by footprint_over_width (boundary_diagnostics.csv,
+    the bolt length the block's particles touch as laid, over W): the stiffness per metre of
+    bolt the specimen touches. It tells a law that is too soft from a coarse specimen whose
+    particles do not reach the ends of W."""
     t = pd.read_csv(REPO / "results/interface/boundary.csv")
+    diag = pd.read_csv(REPO / "results/interface/boundary_diagnostics.csv")
+    key = ["corrections", "mean_diameter_m", "seed", "angle_deg"]
+    t = t.merge(diag[key + ["footprint_over_width"]], on=key, how="left", validate="1:1")
+    t["ks_over_input_per_footprint"] = t.ks_over_input / t.footprint_over_width
     cols = ("peak_over_expected", "after_2d_over_expected", "ks_over_input")
     lines = ["| corrections | mean diameter (m) | particles | seeds | peak / (mu sigma_n + c) | "
-             "after 2 d / (mu sigma_n + c) | k_s / input | all within 3% |",
-             "|---|---|---|---|---|---|---|---|"]
+             "after 2 d / (mu sigma_n + c) | k_s / input | all within 3% | "
+             "footprint / W | k_s / input over footprint / W |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     first = t[t.angle_deg == t.angle_deg.min()]
     for (corr, d), g in first.groupby(["corrections", "mean_diameter_m"], sort=False):
         ok = all((g[c] - 1).abs().max() <= 0.03 for c in cols)
         lines.append(f"| {corr} | {d:g} | {int(g.particles.mean())} | {len(g)} | "
                      f"{_range(g[cols[0]])} | {_range(g[cols[1]])} | {_range(g[cols[2]])} | "
-                     f"{'yes' if ok else 'no'} |")
+                     f"{'yes' if ok else 'no'} | {_range(g.footprint_over_width)} | "
+                     f"{_range(g.ks_over_input_per_footprint)} |")
+    revisions = sorted({r["git_revision"] for r in json.loads(
+        (REPO / "results/interface/boundary_provenance.json").read_text())["runs"]})
+    clean = len(revisions) == 1 and not revisions[0].endswith("-dirty")
+    short = [r[:7] + ("-dirty" if r.endswith("-dirty") else "") for r in revisions]
+    lines += ["", f"Runs from {', '.join(short)} ({len(t)} tests; "
+              f"{'one clean revision' if clean else 'not one clean revision'})."]
     path = REPO / "results/interface/boundary_angles.csv"
     a = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
     if len(a):
