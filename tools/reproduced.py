@@ -1,8 +1,9 @@
 """Did a rerun reproduce its predecessor? Each stored tunnel case that differs from its
 committed version (git, REV, default HEAD) is compared on what it measured, not on its
-provenance or its wall time.
+provenance or its wall time. A results table (.csv, e.g. results/interface/invariance.csv)
+is compared cell by cell, its timing columns (TIMING_COLUMNS) left out.
 
-    python3 tools/reproduced.py [--rev REV] [CASE_JSON ...]
+    python3 tools/reproduced.py [--rev REV] [CASE_JSON | TABLE_CSV ...]
 
 Why: a code change that keeps every earlier row's behaviour (e.g. 9931aa0) still stales
 every case by the provenance rule; its rerun should then give the same numbers to the
@@ -23,6 +24,8 @@ MEASURED = ("summary", "perimeter", "release_curve", "bolts", "grc_points", "cra
 """Fields of a stored case that hold what it measured (``tunnel.study.save_result``)."""
 TIMING = ("wall_s", "wall_time_s")
 """Keys left out wherever they are (the run's wall time, not its physics)."""
+TIMING_COLUMNS = TIMING + ("ms_per_step", "seconds_per_step", "wall_min")
+"""Columns of a results table left out: what the machine took, not what the model gave."""
 
 
 def _numbers(x, path=""):
@@ -71,15 +74,54 @@ def compare(old: dict, new: dict) -> dict:
     return out
 
 
-def committed(path: Path, rev: str) -> dict | None:
-    """The case file as committed at rev, in the checkout (or worktree) that holds it."""
+def _cell(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def compare_tables(old_text: str, new_text: str) -> dict:
+    """{column: largest relative difference} over the cells of two CSV tables with the same
+    header and row count (timing columns left out); {"shape": nan} when the header or the
+    row count differs; {} when every cell is equal."""
+    import csv
+    old, new = list(csv.reader(old_text.splitlines())), list(csv.reader(new_text.splitlines()))
+    if not old or not new or old[0] != new[0] or len(old) != len(new):
+        return {"shape": float("nan")}
+    out = {}
+    for j, column in enumerate(old[0]):
+        if column in TIMING_COLUMNS:
+            continue
+        worst = 0.0
+        for a, b in zip(old[1:], new[1:]):
+            x, y = _cell(a[j]), _cell(b[j])
+            if _same(x, y):
+                continue
+            if isinstance(x, float) and isinstance(y, float):
+                worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-300))
+            else:
+                worst = float("nan")
+                break
+        if worst != 0.0:
+            out[column] = worst
+    return out
+
+
+def _committed_text(path: Path, rev: str) -> str | None:
     top = subprocess.run(["git", "-C", str(path.resolve().parent), "rev-parse",
                           "--show-toplevel"], capture_output=True, text=True, check=True)
     root = Path(top.stdout.strip())
     rel = path.resolve().relative_to(root)
     r = subprocess.run(["git", "-C", str(root), "show", f"{rev}:{rel}"], capture_output=True,
                        text=True)
-    return json.loads(r.stdout) if r.returncode == 0 else None
+    return r.stdout if r.returncode == 0 else None
+
+
+def committed(path: Path, rev: str) -> dict | None:
+    """The case file as committed at rev, in the checkout (or worktree) that holds it."""
+    text = _committed_text(path, rev)
+    return json.loads(text) if text is not None else None
 
 
 def changed_cases(rev: str) -> list:
@@ -95,8 +137,22 @@ def main(argv) -> int:
     ap.add_argument("cases", nargs="*", type=Path)
     args = ap.parse_args(argv)
     for path in args.cases or changed_cases(args.rev):
-        old = committed(path, args.rev)
+        if path.suffix == ".csv":
+            old_text = _committed_text(path, args.rev)
+            if old_text is None:
+                print(f"{path.name}: new (no committed version at {args.rev})")
+            elif old_text == path.read_text():
+                print(f"{path.name}: unchanged since {args.rev}")
+            else:
+                diff = compare_tables(old_text, path.read_text())
+                print(f"{path.name}: " + ("identical (timing columns aside)" if not diff else
+                      "differs: " + ", ".join(f"{k} ({v:.2g})" for k, v in diff.items())))
+            continue
         new = json.loads(path.read_text())
+        if "stages" not in new:
+            raise SystemExit(f"{path}: not a tunnel case file (no 'stages'); for a study's "
+                             "results compare its table (.csv)")
+        old = committed(path, args.rev)
         if old is None:
             print(f"{path.stem}: new (no committed version at {args.rev})")
             continue

@@ -33,3 +33,11 @@ def test_a_changed_step_count_or_shape_is_a_difference():
     longer = _case()
     longer["release_curve"].append({"lambda": 0.4, "crown_inward_m": 0.25})
     assert reproduced.compare(_case(), longer)["release_curve"] != 0.0
+
+
+def test_a_table_differs_only_where_a_number_moved_timing_aside():
+    old = "corrections,seed,ks,wall_s\non,1,0.99873,8.9\noff,1,0.69554,11.6\n"
+    assert reproduced.compare_tables(old, old.replace("8.9", "12.0")) == {}
+    diff = reproduced.compare_tables(old, old.replace("0.69554", "0.7"))
+    assert set(diff) == {"ks"} and abs(diff["ks"] - 0.00446 / 0.7) < 1e-12
+    assert set(reproduced.compare_tables(old, old + "on,2,1.0,3.0\n")) == {"shape"}
