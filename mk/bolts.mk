@@ -1,7 +1,11 @@
 # The PIM interface studies and the coupling benchmark. Included by the main Makefile.
-.PHONY: interface interface-boundary shear-lag bench
+.PHONY: interface interface-law interface-boundary shear-lag interface-ablation bench
 
-interface: results/interface/invariance_provenance.json
+# Every interface result (issue 11, item 7): the law's own ratios, the boundary direct shear,
+# the shear-lag closed form and the ablation. Each runs only when its result is stale.
+interface: interface-law interface-boundary shear-lag interface-ablation
+
+interface-law: results/interface/invariance_provenance.json
 results/interface/invariance_provenance.json: $(STALE_GATE) studies/bolts/interface_invariance.py \
         studies/bolts/interface_invariance.table $(PKG_SOURCES) $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -x studies/bolts/interface_invariance.py)
@@ -25,3 +29,9 @@ shear-lag: results/interface/shear_lag_provenance.json
 results/interface/shear_lag_provenance.json: $(STALE_GATE) studies/bolts/shear_lag.py $(PKG_SOURCES) \
         $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/shear_lag.py --rate-check)
+
+# Each correction alone off, over the boundary shear, shear-lag and non-uniform cases.
+interface-ablation: results/interface/ablation_provenance.json
+results/interface/ablation_provenance.json: $(STALE_GATE) studies/bolts/ablation.py $(PKG_SOURCES) \
+        $(PIM_MODULE) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/ablation.py)

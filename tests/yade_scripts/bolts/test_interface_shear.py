@@ -1,6 +1,6 @@
 """The PIM's claim, reduced: an interface direct-shear test in YADE gives the input
 stiffness and strength at two particle sizes 2.5x apart with the corrections on, and does
-not with them off (the full study is `make interface`).
+not with them off (the full study is `make interface-law`).
 
 Then the boundary read-outs (the platen's force and displacement, the applied normal
 stress) and the bolt direction: the bolt frame and the platen drive alone, the series
