@@ -60,18 +60,24 @@ def compare(old: dict, new: dict) -> dict:
         if [p for p, _ in la] != [p for p, _ in lb]:
             out[name] = float("nan")
             continue
-        worst = 0.0
-        for (_, x), (_, y) in zip(la, lb):
-            if _same(x, y):
-                continue
-            if isinstance(x, (int, float)) and isinstance(y, (int, float)):
-                worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-300))
-            else:
-                worst = float("nan")
-                break
+        worst = _largest_difference((x, y) for (_, x), (_, y) in zip(la, lb))
         if worst != 0.0:
             out[name] = worst
     return out
+
+
+def _largest_difference(pairs) -> float:
+    """The largest relative difference over (old, new) pairs: 0 when all are equal, nan
+    when a differing pair is not two numbers."""
+    worst = 0.0
+    for x, y in pairs:
+        if _same(x, y):
+            continue
+        if isinstance(x, (int, float)) and isinstance(y, (int, float)):
+            worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-300))
+        else:
+            return float("nan")
+    return worst
 
 
 def _cell(text: str):
@@ -93,16 +99,7 @@ def compare_tables(old_text: str, new_text: str) -> dict:
     for j, column in enumerate(old[0]):
         if column in TIMING_COLUMNS:
             continue
-        worst = 0.0
-        for a, b in zip(old[1:], new[1:]):
-            x, y = _cell(a[j]), _cell(b[j])
-            if _same(x, y):
-                continue
-            if isinstance(x, float) and isinstance(y, float):
-                worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-300))
-            else:
-                worst = float("nan")
-                break
+        worst = _largest_difference((_cell(a[j]), _cell(b[j])) for a, b in zip(old[1:], new[1:]))
         if worst != 0.0:
             out[column] = worst
     return out
