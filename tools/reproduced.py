@@ -1,7 +1,8 @@
 """Did a rerun reproduce its predecessor? Each stored tunnel case that differs from its
 committed version (git, REV, default HEAD) is compared on what it measured, not on its
 provenance or its wall time. A results table (.csv, e.g. results/interface/invariance.csv)
-is compared cell by cell, its timing columns (TIMING_COLUMNS) left out.
+is compared cell by cell, rows matched by their key, its timing columns (TIMING_COLUMNS)
+left out; rows that only one version has are counted.
 
     python3 tools/reproduced.py [--rev REV] [CASE_JSON | TABLE_CSV ...]
 
@@ -87,19 +88,47 @@ def _cell(text: str):
         return text
 
 
+KEY_COLUMNS = ("mean_diameter_m", "seed", "angle_deg")
+"""Numeric columns that name a row (a run's size, packing, direction), not a result."""
+
+
+def _row_keys(header, rows):
+    """Each row's key: its cells in the text columns (those with a non-numeric cell in
+    every row, e.g. corrections, case, metric) and in KEY_COLUMNS; None when two rows
+    share a key (then rows are matched by position)."""
+    text = [j for j, c in enumerate(header) if c not in TIMING_COLUMNS and rows and all(
+        isinstance(_cell(r[j]), str) for r in rows)]
+    cols = text + [j for j, c in enumerate(header) if c in KEY_COLUMNS]
+    keys = [tuple(r[j] for j in cols) for r in rows]
+    return keys if cols and len(set(keys)) == len(keys) else None
+
+
 def compare_tables(old_text: str, new_text: str) -> dict:
     """{column: largest relative difference} over the cells of two CSV tables with the same
-    header and row count (timing columns left out); {"shape": nan} when the header or the
-    row count differs; {} when every cell is equal."""
+    header, rows matched by their key (``_row_keys``; by position when there is none),
+    timing columns left out; "rows_removed" / "rows_added": how many rows only one table
+    has; {"shape": nan} when the headers differ, or, without keys, the row counts; {} when
+    every cell is equal."""
     import csv
     old, new = list(csv.reader(old_text.splitlines())), list(csv.reader(new_text.splitlines()))
-    if not old or not new or old[0] != new[0] or len(old) != len(new):
+    if not old or not new or old[0] != new[0]:
         return {"shape": float("nan")}
+    header, old_rows, new_rows = old[0], old[1:], new[1:]
     out = {}
-    for j, column in enumerate(old[0]):
+    old_keys, new_keys = _row_keys(header, old_rows), _row_keys(header, new_rows)
+    if old_keys is not None and new_keys is not None:
+        by_key = dict(zip(new_keys, new_rows))
+        pairs = [(r, by_key[k]) for k, r in zip(old_keys, old_rows) if k in by_key]
+        removed, added = len(set(old_keys) - set(new_keys)), len(set(new_keys) - set(old_keys))
+        out.update({k: n for k, n in (("rows_removed", removed), ("rows_added", added)) if n})
+    elif len(old_rows) == len(new_rows):
+        pairs = list(zip(old_rows, new_rows))
+    else:
+        return {"shape": float("nan")}
+    for j, column in enumerate(header):
         if column in TIMING_COLUMNS:
             continue
-        worst = _largest_difference((_cell(a[j]), _cell(b[j])) for a, b in zip(old[1:], new[1:]))
+        worst = _largest_difference((_cell(a[j]), _cell(b[j])) for a, b in pairs)
         if worst != 0.0:
             out[column] = worst
     return out

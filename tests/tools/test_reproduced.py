@@ -40,4 +40,13 @@ def test_a_table_differs_only_where_a_number_moved_timing_aside():
     assert reproduced.compare_tables(old, old.replace("8.9", "12.0")) == {}
     diff = reproduced.compare_tables(old, old.replace("0.69554", "0.7"))
     assert set(diff) == {"ks"} and abs(diff["ks"] - 0.00446 / 0.7) < 1e-12
-    assert set(reproduced.compare_tables(old, old + "on,2,1.0,3.0\n")) == {"shape"}
+    assert reproduced.compare_tables(old, old + "on,2,1.0,3.0\n") == {"rows_added": 1}
+    assert set(reproduced.compare_tables(old, old.replace("wall_s", "wall"))) == {"shape"}
+
+
+def test_rows_are_matched_by_key_so_a_removed_row_hides_no_change():
+    old = "case,metric,value\na,x,1.0\nb,x,2.0\nc,x,3.0\n"
+    new = "case,metric,value\na,x,1.0\nc,x,3.3\n"
+    diff = reproduced.compare_tables(old, new)
+    assert diff["rows_removed"] == 1 and set(diff) == {"rows_removed", "value"}
+    assert abs(diff["value"] - 0.3 / 3.3) < 1e-12
