@@ -458,19 +458,24 @@ def tunnel_seeds() -> str:
 
 
 def tunnel_means() -> str:
-    """The time-step means and the release rate against the study's own case of the same
-    support, seed and bolt model: along the release (crown at lambda 0.6, 0.9 and 1; the
-    wall mean at 1) and at the final state (the wall's maximum). The rigid bolt's and the
+    """The bolt's mass and stiffness, the release rate and the time step against the
+    study's own case of the same support, seed and bolt model: along the release (crown at
+    lambda 0.6, 0.9 and 1; the wall mean at 1) and at the final state (the wall's
+    maximum). The rigid bolt's and the
     unsupported case's reference is the support table's case of that seed; the bonded
     chain's, the bolt_stiffness table's default cap at mass factor 1 (seed 1)."""
     from yade_scripts.tunnel.parameters import BOLT_STIFFNESS_CAP_N_PER_M
-    from yade_scripts.tunnel.study import case_wall
+    from yade_scripts.tunnel.study import OPTIONAL_COLUMNS, case_wall
     s = _summary_with_wall()
     lams = (0.6, 0.9, 1.0)
     checks = []
+    # summary.csv has no column for the step's safety factor: each case's row holds it.
+    s = s.assign(timestep_safety=[float(_case(c)["row"].get(
+        "timestep_safety", OPTIONAL_COLUMNS["timestep_safety"])) for c in s.case])
     for study, column, unit in (("bolt_mass", "bolt_mass_factor", "x"),
                                 ("bolt_stiffness", "bolt_stiffness_cap", "N/m per m"),
-                                ("release_rate", "release_time_s", "s per unit lambda")):
+                                ("release_rate", "release_time_s", "s per unit lambda"),
+                                ("timestep", "timestep_safety", "of the stable step")):
         rows = s[s.study == study].sort_values(["support", "seed", column, "bolt_mass_factor"],
                                                ascending=[False, True, True, True])
         for r in rows.itertuples():

@@ -11,16 +11,35 @@ from . import run, study
 
 
 def release_at(data: dict, lam: float) -> dict:
-    """The release curve's first record at or beyond lambda (-): {lambda, iter,
-    crown_inward_m, mean_inward_m}. The curve is recorded on its own grid, so this is the
-    stage reached, not an interpolation."""
+    """The release curve at lambda (-): {lambda, iter, crown_inward_m, mean_inward_m},
+    linear in lambda between the two records around it (a record at lambda itself, within
+    round-off, is returned as it is: at a pause, the record before it).
+
+    Why interpolate: the curve is recorded every ``record_every_steps`` steps, so its
+    lambdas depend on the time step, and the bolts lower the step by about a fifth. The
+    first record at or past 0.6 was at lambda 0.610 in the basic case of seed 1 and at
+    0.618 in its unsupported reference, and near 0.6 the crown moves about 0.8 m per unit
+    lambda: read so, every bolted case looked 0.4-3.4 points (mean 1.4) further below its
+    reference than it was at 0.6, and 1.7 points on average at 0.9 (measured over the
+    stored cases on 2026-12-24). Records are 0.017-0.021 apart in lambda; "iter" is
+    interpolated as well (a float)."""
     if not 0.0 <= lam <= 1.0:
         raise ValueError(f"lambda must be in [0, 1] (-), got {lam}")
-    for record in data["release_curve"]:
+    curve = data["release_curve"]
+    for k, record in enumerate(curve):
         if record["lambda"] >= lam - 1e-9:
-            return record
-    raise ValueError(f"case {data.get('name')!r}: its release curve ends at lambda "
-                     f"{data['release_curve'][-1]['lambda']:.3f}, before {lam}")
+            break
+    else:
+        raise ValueError(f"case {data.get('name')!r}: its release curve ends at lambda "
+                         f"{curve[-1]['lambda']:.3f}, before {lam}")
+    if record["lambda"] <= lam + 1e-9 or k == 0:
+        return record
+    before = curve[k - 1]
+    w = (lam - before["lambda"]) / (record["lambda"] - before["lambda"])
+    out = {key: before[key] + w * (record[key] - before[key])
+           for key in ("iter", "crown_inward_m", "mean_inward_m")}
+    out["lambda"] = lam
+    return out
 
 
 def bolt_model(data: dict) -> str:

@@ -1,6 +1,6 @@
-"""Readings of a stored case (tunnel.readings): the release curve is read at the stage the
-case reached, never before it, and a bolted case is paired only with the unsupported case
-of the same ground and release."""
+"""Readings of a stored case (tunnel.readings): the release curve is read at lambda itself,
+linear between its records whatever their grid, never past its end, and a bolted case is
+paired only with the unsupported case of the same ground and release."""
 import pytest
 
 from yade_scripts.tunnel import readings, study
@@ -10,11 +10,25 @@ CURVE = [{"lambda": lam, "crown_inward_m": 0.1 + lam, "mean_inward_m": lam / 2.0
 CASE = {"name": "synthetic", "release_curve": CURVE, "summary": {"n_bolts": 7}}
 
 
-def test_release_at_takes_the_first_record_at_or_past_lambda():
+def test_release_at_is_linear_between_the_records_around_lambda():
     # 0.29999999999 is 0.3 on the curve's own grid (recorded lambdas carry round-off).
     assert readings.release_at(CASE, 0.3)["iter"] == 1
-    assert readings.release_at(CASE, 0.31)["iter"] == 2   # the stage reached, not before
+    at = readings.release_at(CASE, 0.31)            # a fifth of the way from 0.3 to 0.35
+    assert at["iter"] == pytest.approx(1.2)
+    assert at["crown_inward_m"] == pytest.approx(0.41)
+    assert at["mean_inward_m"] == pytest.approx(0.155)
+    assert at["lambda"] == 0.31
     assert readings.release_at(CASE, 1.0)["crown_inward_m"] == pytest.approx(1.1)
+
+
+def test_release_at_reads_two_grids_alike():
+    # The same curve recorded on two grids (another time step) reads the same in between.
+    fine = dict(CASE, release_curve=[{"lambda": x / 50, "crown_inward_m": 2.0 * x / 50,
+                                      "mean_inward_m": 0.0, "iter": x} for x in range(51)])
+    coarse = dict(CASE, release_curve=fine["release_curve"][::7] + fine["release_curve"][-1:])
+    for lam in (0.6, 0.9, 0.95):
+        assert (readings.release_at(fine, lam)["crown_inward_m"]
+                == pytest.approx(readings.release_at(coarse, lam)["crown_inward_m"]))
 
 
 def test_release_at_refuses_a_lambda_the_case_did_not_reach_or_outside_0_1():
