@@ -37,6 +37,7 @@ from yade_scripts.common.atomic_write import write_csv  # noqa: E402
 from yade_scripts.common.progress import Progress  # noqa: E402
 from yade_scripts.common.provenance import REPO  # noqa: E402
 from yade_scripts.tunnel import study  # noqa: E402
+from yade_scripts.tunnel.readings import release_at  # noqa: E402
 
 OUT = REPO / "results" / "methods"
 CASES = OUT / "tunnel"
@@ -67,10 +68,6 @@ def run(method: str):
     print(f"{case.name}: {result.summary} ({time.time() - started:.0f} s)", flush=True)
 
 
-def _at(data, lam):
-    return next(r for r in data["release_curve"] if r["lambda"] >= lam - 1e-9)
-
-
 def collect():
     rows = basic_rows()
     found = [("pim", study.load_result(study.case_name(rows["bolts"]))),
@@ -86,7 +83,7 @@ def collect():
                     "max_wall_inward_m": w["max_wall_inward_m"],
                     "angle_of_max_deg": w["angle_of_max_deg"],
                     "crown_wall_m": w["crown_wall_m"],
-                    "crown_inward_at_lambda_0.9_m": _at(data, 0.9)["crown_inward_m"],
+                    "crown_inward_at_lambda_0.9_m": release_at(data, 0.9)["crown_inward_m"],
                     "final_settled": data["stages"]["support_and_release"]["final_converged"],
                     "wall_s": data["stages"]["total"]["wall_s"],
                     "steps": data["stages"]["total"]["steps"],
