@@ -46,3 +46,19 @@ results/tunnel/timestep_probe_provenance.json: $(STALE_GATE) studies/tunnel/time
                                                data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/timestep_probe.py run && \
 	  $(YADE) -n -j1 -x studies/tunnel/timestep_probe.py collect)
+
+# The step or the ground? The basic case at one step on the ground built at the other
+# (timestep.table's 0.25 and 0.5 rows build both grounds and must have run: make tunnel).
+SGP_DIR := results/tunnel/step_ground_probe
+SGP_NAME := bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3
+.PHONY: tunnel-step-ground-probe
+tunnel-step-ground-probe: results/tunnel/step_ground_probe.csv
+$(SGP_DIR)/step0.25_ground0.5_$(SGP_NAME)_ts0.25_s1.json: $(STALE_GATE) studies/tunnel/step_ground_probe.py \
+        data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/step_ground_probe.py run 0.25 0.5)
+$(SGP_DIR)/step0.5_ground0.25_$(SGP_NAME)_s1.json: $(STALE_GATE) studies/tunnel/step_ground_probe.py \
+        data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/step_ground_probe.py run 0.5 0.25)
+results/tunnel/step_ground_probe.csv: $(SGP_DIR)/step0.25_ground0.5_$(SGP_NAME)_ts0.25_s1.json \
+        $(SGP_DIR)/step0.5_ground0.25_$(SGP_NAME)_s1.json
+	$(YADE) -n -j1 -x studies/tunnel/step_ground_probe.py collect
