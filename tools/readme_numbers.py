@@ -1007,6 +1007,23 @@ def timestep_probe() -> str:
                   "revision", rows)
 
 
+def step_ground_probe() -> str:
+    """The basic case (seed 1) at each time step on each ground
+    (results/tunnel/step_ground_probe.csv): crown and perimeter mean along the release
+    against the study's case (step and ground at 0.5)."""
+    t = pd.read_csv(REPO / "results" / "tunnel" / "step_ground_probe.csv")
+    rows = []
+    for _, r in t.sort_values(["ground_safety", "step_safety"], ascending=False).iterrows():
+        cells = [f"{1e3 * r[f'crown_inward_at_{lam}_m']:.0f} ({_pct(r[f'crown_inward_change_at_{lam}'])})"
+                 for lam in ("0.6", "0.9", "1")]
+        rows.append(f"{r['step_safety']:g} | {r['ground_safety']:g} | {1e3 * r['dt_s']:.3f} | "
+                    + " | ".join(cells) + f" | {_pct(r['mean_inward_change_at_0.6'])} | "
+                    f"{r['wall_s']:.0f} | {r['git_revision']} |")
+    return _table("step (of the stable step) | ground built at | dt (ms) | crown at lambda "
+                  "0.6 (mm, vs 0.5 / 0.5) | at 0.9 | at 1 | perimeter mean at 0.6 | "
+                  "wall time (s) | revision", [x.rstrip(" |") for x in rows])
+
+
 def tunnel_rerun() -> str:
     """Each tunnel case rerun since the snapshot (results/tunnel/before_rerun.csv, made by
     tools/snapshot_cases.py before the rerun) against its predecessor: the same row of
@@ -1093,6 +1110,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
           "specimen_size": specimen_size,
           "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
+          "step_ground_probe": step_ground_probe,
           "result_status": result_status,
           "tunnel_rerun": tunnel_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
