@@ -55,6 +55,7 @@ help:
 	@echo "make tunnel-step-profile  what one tunnel step costs, engine by engine (a benchmark: run it alone)"
 	@echo "make tunnel-timestep-probe  the reduced tunnel at safety 0.25-0.95: is the step small enough, could it be larger? (results/tunnel/timestep_probe.csv)"
 	@echo "make tunnel-step-ground-probe  the basic case at one step on the ground built at the other: the step or the ground? (results/tunnel/step_ground_probe.csv)"
+	@echo "make tunnel-ground-settling-probe  the basic case on its ground cycled 5,000 steps more: has it settled enough? (results/tunnel/ground_settling_probe.csv)"
 	@echo "make interface    every interface result: the four targets below (results/interface/)"
 	@echo "make interface-law  PIM invariance study, the law's own ratios (results/interface/invariance.*)"
 	@echo "make interface-boundary  interface direct shear read from the boundary (results/interface/boundary.*)"

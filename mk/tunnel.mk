@@ -62,3 +62,13 @@ $(SGP_DIR)/step0.5_ground0.25_$(SGP_NAME)_s1.json: $(STALE_GATE) studies/tunnel/
 results/tunnel/step_ground_probe.csv: $(SGP_DIR)/step0.25_ground0.5_$(SGP_NAME)_ts0.25_s1.json \
         $(SGP_DIR)/step0.5_ground0.25_$(SGP_NAME)_s1.json
 	$(YADE) -n -j1 -x studies/tunnel/step_ground_probe.py collect
+
+# Has the study's ground settled enough? The basic case on its own ground cycled 5,000
+# steps more before the excavation.
+.PHONY: tunnel-ground-settling-probe
+tunnel-ground-settling-probe: results/tunnel/ground_settling_probe.csv
+results/tunnel/ground_settling_probe/settle5000_$(SGP_NAME)_s1.json: $(STALE_GATE) \
+        studies/tunnel/ground_settling_probe.py data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/ground_settling_probe.py run 5000)
+results/tunnel/ground_settling_probe.csv: results/tunnel/ground_settling_probe/settle5000_$(SGP_NAME)_s1.json
+	$(YADE) -n -j1 -x studies/tunnel/ground_settling_probe.py collect

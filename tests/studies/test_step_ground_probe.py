@@ -1,6 +1,8 @@
 """The step-ground probe (studies/tunnel/step_ground_probe.py) runs the basic case at one
 time step on the ground built at the other: its two rows differ in the step and in the
-ground's key and in nothing else, and it refuses what timestep.table already runs."""
+ground's key and in nothing else, and it refuses what timestep.table already runs. The
+ground-settling probe (studies/tunnel/ground_settling_probe.py) runs the study's own row
+and refuses no extra settling."""
 import pytest
 
 from yade_scripts.tunnel import ground, study
@@ -32,3 +34,10 @@ def test_equal_or_unknown_safeties_are_refused_before_any_step(probe):
         probe.run(0.5, 0.5)
     with pytest.raises(ValueError, match="two different safety factors"):
         probe.run(0.8, 0.5)
+
+
+def test_the_settling_probe_refuses_no_extra_settling(load_study):
+    settling = load_study("studies/tunnel/ground_settling_probe.py")
+    assert settling.basic_row()["timestep_safety"] == study.OPTIONAL_COLUMNS["timestep_safety"]
+    with pytest.raises(ValueError, match="EXTRA_STEPS must be a positive number of steps"):
+        settling.run(0)
