@@ -1,17 +1,20 @@
 """How fast is the saved ground still moving where the tunnel will be? (issue 10, item 2)
 
-Why. Every tunnel case loads its seed's saved geostatic state (``tunnel.ground``), which
+Why. Every tunnel case starts from its seed's geostatic state (``tunnel.ground``), which
 passed the stated criterion: unbalanced-force ratio below 1e-3 and the vertical stress
 at mid-depth within 5% of rho g h, checked every 1,000 steps after at least 5,000 after
 the gravity ramp. The ground-settling probe (studies/tunnel/ground_settling_probe.py)
 runs the basic case on that ground cycled 5,000 steps more, and its crown moved far less
 along the release. The inward displacements are measured from the positions at the
 excavation, so a ground that still settles adds its own downward motion to the crown's
-convergence. This probe measures that motion with no excavation at all.
+convergence. This probe measures that motion with no excavation at all. Its first run (2026-12-24)
+reloaded the saved ground as the cases then did (GROUND_VERSION 1) and found the reload's
+shock: the crown particles fell 0.25 m in 5,000 steps; since then the ground is built in
+each case's process (``tunnel.ground``), and this probe measures that ground.
 
-Method. The study's ground of SEED (the basic case's, 0.5 of the stable step) loaded as a
-case loads it, then cycled CHUNKS x 1,000 steps with nothing changed, recording after
-each chunk: the mean displacement since loading of the particles that will stand in the
+Method. The study's ground of SEED (the basic case's, 0.5 of the stable step) made as a
+case makes it, then cycled CHUNKS x 1,000 steps with nothing changed, recording after
+each chunk: the mean displacement since then of the particles that will stand in the
 tunnel's crown sector (radius 10-14 m from the tunnel centre at 86 m overburden, within
 15 deg of the crown), in its two sidewall sectors and on the ground surface (top 2 m),
 each resolved into x and y; the crown particles' mean downward speed over the chunk; the
@@ -70,7 +73,7 @@ def main(seed: int, chunks: int):
     for k in range(1, chunks + 1):
         O.run(CHUNK_STEPS, True)
         d = xy() - xy0
-        rec = {"steps_after_load": k * CHUNK_STEPS, "time_after_load_s": k * CHUNK_STEPS * O.dt,
+        rec = {"steps_after_ground": k * CHUNK_STEPS, "time_after_ground_s": k * CHUNK_STEPS * O.dt,
                "unbalanced_ratio": utils.unbalancedForce(), "kinetic_energy_J": utils.kineticEnergy(),
                "max_speed_m_per_s": max(O.bodies[i].state.vel.norm() for i in ids)}
         for name, mask in groups.items():
@@ -87,7 +90,7 @@ def main(seed: int, chunks: int):
     write_csv(OUT / f"{name}.csv", t)
     write_json(OUT / f"{name}_provenance.json", provenance(
         {"seed": seed, "chunks": chunks, "chunk_steps": CHUNK_STEPS, "dt_s": O.dt,
-         "ground": g.record.get("loaded_from"), "centre_xy_m": list(centre),
+         "ground": g.record.get("key"), "centre_xy_m": list(centre),
          "particles_per_group": {k: int(v.sum()) for k, v in groups.items()}},
         seed=seed, wall_time_s=time.time() - started))
     print(t.to_string(index=False))

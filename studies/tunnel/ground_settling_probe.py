@@ -10,13 +10,15 @@ ground is settled enough is then a question of its own: cycled longer, does the 
 read the same?
 
 Method. The study's basic case of seed 1 (support.table's bolted row, everything as
-studies/tunnel/tunnel.py runs it) on its own saved ground cycled EXTRA_STEPS more steps at
-the ground's own step before the excavation (5,000: twice its settling after the ramp).
+studies/tunnel/tunnel.py runs it) on its own ground cycled EXTRA_STEPS more steps at the
+ground's own step before the excavation (5,000: twice its settling after the ramp).
 The inward displacements are measured from the positions at the excavation, so the
 extra settling itself is not counted; it changes the state the release starts from.
 Compared with the study's case: the crown and the perimeter mean along the release.
-The run loads the ground as every case does and cycles it inside ``tunnel.ground.ground``
-for this process only (no tunnel code changes).
+The run makes the ground as every case does and cycles it inside ``tunnel.ground.ground``
+for this process only (no tunnel code changes). Its first run (2026-12-24, GROUND_VERSION
+1) reloaded the saved ground, which lost CPM's contact state (``tunnel.ground``): the
+5,000 steps let the reload's shock die out, which is how that defect was found.
 
 Run:     yade-double -n -j1 -x studies/tunnel/ground_settling_probe.py run EXTRA_STEPS
 collect: yade-double -n -j1 -x studies/tunnel/ground_settling_probe.py collect
@@ -58,9 +60,9 @@ def run(extra_steps: int):
     case = study.case_from_row(row)
     loaded = ground_stage.ground
 
-    def settled_longer(case, progress=None, use_cache=True):
-        g = loaded(case, progress, use_cache)
-        O.run(extra_steps, True)    # at the ground's own step, as it was saved
+    def settled_longer(case, progress=None):
+        g = loaded(case, progress)
+        O.run(extra_steps, True)    # at the ground's own step
         g.record = dict(g.record, extra_settling_steps=extra_steps)
         return g
     ground_stage.ground = settled_longer   # this process only

@@ -17,10 +17,11 @@ studies/tunnel/tunnel.py):
     0.25 of the stable step;
   * ``step0.5_ground0.25``: the 0.25 ground loaded, the rest at 0.5.
 With timestep.table's two runs (step = ground = 0.25, and both 0.5) they separate the
-step's effect from the ground's. The run loads the other ground by giving
-``tunnel.ground.ground_key`` the other case's key for this process only (no tunnel code
-changes; the ground is loaded as every case loads it). Both grounds must be in the
-cache (run timestep.table's rows first: each builds its own).
+step's effect from the ground's. The run builds the other step's ground (``tunnel.ground.
+ground`` given the other case, for this process only; no tunnel code changes).
+
+Runs before 2026-12-24 (GROUND_VERSION 1) reloaded saved grounds, which lost CPM's contact
+state (``tunnel.ground``): what they measured was the reload's shock on two grounds.
 
 Run:     yade-double -n -j1 -x studies/tunnel/step_ground_probe.py run STEP GROUND
          (STEP and GROUND: safety factors, 0.25 or 0.5)
@@ -68,17 +69,13 @@ def run(step: float, ground: float):
                          "timestep.table's rows)")
     row = basic_row(step)
     case = study.case_from_row(row)
-    ground_key = ground_stage.ground_key(study.case_from_row(basic_row(ground)))
-    state, meta = ground_stage._paths(ground_key)
-    if not (state.exists() and meta.exists()):
-        raise FileNotFoundError(f"the ground built at safety {ground} is not in the cache "
-                                f"({state}): run timestep.table's row at {ground} first")
-    ground_stage.ground_key = lambda _case: ground_key   # this process only
+    other = study.case_from_row(basic_row(ground))
+    built = ground_stage.ground
+    ground_stage.ground = lambda _case, progress=None: built(other, progress)  # this process only
     case = dataclasses.replace(case, name=f"{probe_name(step, ground)}_{case.name}")
     result = run_case(case, Progress(case.name))
     data = study.save_result(result, dict(row, ground_safety=ground), directory=CASES)
-    print(f"{case.name}: ground {data['ground'].get('loaded_from')}; {result.summary}",
-          flush=True)
+    print(f"{case.name}: ground {data['ground'].get('key')}; {result.summary}", flush=True)
 
 
 def collect():

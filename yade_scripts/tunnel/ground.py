@@ -1,5 +1,5 @@
-"""Stage 1: the ground at rest before the tunnel, one state per packing seed, saved and
-reused by every case (the overburden moves the tunnel within the same domain).
+"""Stage 1: the ground at rest before the tunnel, one state per packing seed, the same for
+every case of that seed (the overburden moves the tunnel within the same domain).
 
 Geostatic ground (``TunnelCase.hydrostatic_stress_Pa`` None)
   * The domain [0, W] x [0, H] of calibrated rock (``rock.bonding``: bonded at rest, so
@@ -21,8 +21,18 @@ Hydrostatic ground (the closed-form check)
     particle of each bin one mean diameter long (as ``rock.labtests`` confines its
     specimens), ramped on, then cycled to equilibrium: p0 in both directions (K0 = 1);
     the tunnel sits at the domain's centre.
-The state is saved with ``O.save`` in the packing cache (``rock.specimen.cache_dir``),
-keyed by everything that decides it, with its measurements beside it in JSON.
+Built in every case's own process, not saved and reloaded. YADE's ``O.save`` / ``O.load``
+(Debian's 2023.02a) does not keep CPM's contact state: after a reload every CpmPhys has
+lost its shear strain epsT, its plastic strains, its damage (kappaD, omega) and holds
+garbage in relResidualStrength (measured on the tunnel's ground: the median bond shear
+force fell from 4.5e5 to 9 N), and Python cannot set them back (read-only). The reloaded
+ground is then far from equilibrium: the unbalanced-force ratio jumped from 9e-5 to 0.63
+at the first step, and with nothing else changed the particles over the crown fell
+0.25 m within 5,000 steps (studies/tunnel/ground_creep_probe.py). Until 2026-12-24
+(GROUND_VERSION 1) every case started from such a reload, so every stored case before
+that counts this fall in its convergence. Building costs one ground per case (9,000
+steps at the default step, about 2 minutes), and ``ground_key`` still names the ground
+in each case's record.
 """
 from __future__ import annotations
 
@@ -37,17 +47,17 @@ import numpy as np
 
 from ..analysis.stress import line_stress_Pa
 from ..common import scene
-from ..common.atomic_write import write_json
 from ..common.conventions import PLANAR_BLOCKED_DOFS, slab_thickness_m
 from ..common.equilibrium import movable, run_to_equilibrium
 from ..common.guards import EnergyWatch
 from ..rock.bonding import add_bonded_rock, bond_and_set_timestep, bonding_radius_factor
 from ..rock.materials import load_material
-from ..rock.specimen import SpecimenSpec, cache_dir, generate_packing
+from ..rock.specimen import SpecimenSpec, generate_packing
 from .parameters import StageControl, TunnelCase
 
-GROUND_VERSION = 1
-"""Bumped when the procedure changes, so saved states of an older one are not reused."""
+GROUND_VERSION = 2
+"""The ground's procedure, in its key (``ground_key``): 2 builds it in every case's process
+(module docstring); 1 saved it once per seed and reloaded it."""
 GRAVITY_RAMP_STEPS = 4000
 """Steps over which gravity (or the hydrostatic stress) is ramped on at the default time
 step (``StageControl().timestep_safety``): about two periods of the domain's fundamental
@@ -80,12 +90,6 @@ class Ground:
     membrane: list            # (id, fx, fy) of the hydrostatic membrane forces (N), or []
     record: dict              # stage 1 measurements (steps, ratio, K0, stresses, wall_s)
 
-    def apply_membrane(self):
-        """Set the membrane's permanent forces (they are not part of a saved state)."""
-        from yade import O
-        for i, fx, fy in self.membrane:
-            O.forces.setPermF(int(i), (fx, fy, 0.0))
-
 
 def _packing(case: TunnelCase):
     material = load_material(case.material)
@@ -109,11 +113,6 @@ def ground_key(case: TunnelCase) -> str:
                "ramp": ramp_steps(c.timestep_safety)}
     text = json.dumps(payload, sort_keys=True, default=float)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
-
-
-def _paths(key: str):
-    base = cache_dir() / "ground"
-    return base / f"{key}.bin.gz", base / f"{key}.json"
 
 
 def particle_density(packing, bulk_density_kg_m3: float, thickness_m: float) -> float:
@@ -288,33 +287,10 @@ def _energy_bound(packing, density, thickness) -> float:
     return 0.5 * mass * 1.0 ** 2
 
 
-def ground(case: TunnelCase, progress=None, use_cache: bool = True) -> Ground:
-    """Stage 1 in O: loaded from its saved state if there is one, else built and saved."""
-    from yade import O
-    key = ground_key(case)
-    state, meta = _paths(key)
-    if use_cache and state.exists() and meta.exists():
-        O.load(str(state))
-        data = json.loads(meta.read_text())
-        g = Ground(np.asarray(data["rock_ids"], np.int64), data["slab_thickness_m"],
-                   data["mean_diameter_m"], data["particle_density_kg_m3"],
-                   data["surface_y_m"], data["packing_hash"],
-                   [tuple(m) for m in data["membrane"]], data["record"])
-        g.record = dict(g.record, loaded_from=str(state))
-        g.apply_membrane()
-        return g
+def ground(case: TunnelCase, progress=None) -> Ground:
+    """Stage 1 in O, built in this process for every case (module docstring: why not a
+    saved state). The build is deterministic, so every case of a packing seed starts
+    from the same ground, bit for bit."""
     g = build(case, progress)
-    state.parent.mkdir(parents=True, exist_ok=True)
-    tmp = state.with_name(f".{state.name}.tmp.bin.gz")
-    O.save(str(tmp))
-    tmp.replace(state)
-    write_json(meta, {"rock_ids": g.rock_ids.tolist(), "slab_thickness_m": g.slab_thickness_m,
-                      "mean_diameter_m": g.mean_diameter_m,
-                      "particle_density_kg_m3": g.particle_density_kg_m3,
-                      "surface_y_m": g.surface_y_m, "packing_hash": g.packing_hash,
-                      "membrane": g.membrane, "record": g.record,
-                      "key": key})
-    # Every case starts from the saved state, the first one too: the scene as it was
-    # built differs from its reloaded copy (measured: a reduced tunnel's crown moved
-    # 0.021 m by lambda = 0.3 from the one and 0.067 m from the other).
-    return ground(case, progress, use_cache=True)
+    g.record = dict(g.record, key=ground_key(case))
+    return g

@@ -7,7 +7,7 @@ a report can grow here without changing the code that every stored case records.
 """
 from __future__ import annotations
 
-from . import run, study
+from . import study
 
 
 def release_at(data: dict, lam: float) -> dict:
@@ -55,7 +55,7 @@ def reference_key(row: dict) -> tuple:
     """What a bolted row shares with the unsupported case it is compared with: the
     overburden (m), the packing seed, the release time (s per unit lambda), the particle
     size (m; 0 = the material's), the time step's safety factor (-) and the lambda at
-    which the release pauses (-; ``run.lambda_install``). The release pauses there for the
+    which the release pauses (-; ``TunnelCase.pause_lambda``). The release pauses there for the
     stage's equilibrium (about 600 steps at 0.3 in the basic case), and that pause alone
     moves the crown: an unsupported case paused at 0.3 reads 1.6% below one paused at 0.9
     at lambda 0.6 (measured before 2026-12-23's fix, when every unsupported case paused at
@@ -64,8 +64,8 @@ def reference_key(row: dict) -> tuple:
     return (float(row["overburden_m"]), int(row["seed"]),
             float(row.get("release_time_s", study.DEFAULT_RELEASE_TIME_S)),
             float(row.get("mean_diameter_m", 0.0) or 0.0),
-            float(row.get("timestep_safety", study.OPTIONAL_COLUMNS["timestep_safety"])),
-            float(run.lambda_install(study.case_from_row(row))))
+            study.row_timestep_safety(row),
+            float(study.case_from_row(row).pause_lambda()))
 
 
 def against_closed_form(data: dict, material) -> list:

@@ -51,15 +51,7 @@ class TunnelResult:
     grc_points: list = field(default_factory=list)
 
 
-def lambda_install(case: TunnelCase) -> float:
-    """Where the release pauses: at the bolts' installation, or (no support) where the
-    case says (``TunnelCase.pause_lambda``), so that a reference follows its bolted
-    case's path."""
-    return case.pause_lambda()
-
-
-def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None,
-             use_cache: bool = True) -> TunnelResult:
+def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None) -> TunnelResult:
     from yade import O
     started = time.time()
     progress = progress or Progress(case.name)
@@ -67,9 +59,8 @@ def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None
     stages = {}
 
     t0 = time.time()
-    g = ground_stage.ground(case, progress, use_cache=use_cache)
-    stages["ground"] = {"steps": g.record["steps"], "wall_s": time.time() - t0,
-                        "loaded": "loaded_from" in g.record}
+    g = ground_stage.ground(case, progress)
+    stages["ground"] = {"steps": g.record["steps"], "wall_s": time.time() - t0}
     O.dt = stable_timestep_s(None, ctl.timestep_safety)
     check_timestep(O.dt)
     watch = EnergyWatch(max_kinetic_energy_J=_energy_bound_J(g), period=500,
@@ -96,7 +87,7 @@ def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None
             cracks.snapshot()
 
     grc = []
-    lam_pause = lambda_install(case)
+    lam_pause = case.pause_lambda()   # at the bolts' installation, or the reference's
     stops = ([x for x in GRC_LAMBDAS] if case.hydrostatic_stress_Pa is not None else []) + \
         [lam_pause]
     for lam in sorted(set(x for x in stops if x < 1.0)):

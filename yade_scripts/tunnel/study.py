@@ -51,6 +51,12 @@ EXTRA_COLUMNS = ["sidewall_inward_m", "invert_inward_m", "cracks_tensile", "crac
                  "K0_mid_depth", "git_revision"]
 
 
+def row_timestep_safety(row: dict) -> float:
+    """A row's time step over the scene's stable limit (-): its optional column, or the
+    default."""
+    return float(row.get("timestep_safety", OPTIONAL_COLUMNS["timestep_safety"]))
+
+
 def case_name(row: dict) -> str:
     """A file-name-safe name made of every parameter of the row but its study."""
     if row["support"] == "none":
@@ -70,7 +76,7 @@ def case_name(row: dict) -> str:
         base += f"_rel{float(row['release_time_s']):g}"
     if float(row.get("mean_diameter_m", 0.0) or 0.0) > 0.0:
         base += f"_d{float(row['mean_diameter_m']):g}"
-    safety = float(row.get("timestep_safety", OPTIONAL_COLUMNS["timestep_safety"]))
+    safety = row_timestep_safety(row)
     if safety != OPTIONAL_COLUMNS["timestep_safety"]:
         base += f"_ts{safety:g}"
     return f"{base}_s{int(row['seed'])}".replace("+", "")
@@ -88,7 +94,7 @@ def case_from_row(row: dict, control: StageControl | None = None, **geometry) ->
     release = float(row.get("release_time_s", DEFAULT_RELEASE_TIME_S))
     if release != control.release_time_per_unit_s:
         control = dataclasses.replace(control, release_time_per_unit_s=release)
-    safety = float(row.get("timestep_safety", OPTIONAL_COLUMNS["timestep_safety"]))
+    safety = row_timestep_safety(row)
     if safety != control.timestep_safety:
         control = dataclasses.replace(control, timestep_safety=safety)
     bolts, pause = None, None

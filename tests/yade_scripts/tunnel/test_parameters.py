@@ -111,14 +111,14 @@ def test_a_row_names_its_bolt_model_and_builds_it():
 def test_the_release_pauses_at_the_bolts_or_where_an_unsupported_case_says():
     """A bolted case pauses where its bolts go in; an unsupported one at LAMBDA_INSTALL,
     or at its row's lambda_install (the reference of the bolts installed there)."""
-    from yade_scripts.tunnel import run, study
+    from yade_scripts.tunnel import study
     from yade_scripts.tunnel.parameters import LAMBDA_INSTALL
     assert TunnelCase(bolts=BoltPattern(lambda_install=0.6)).pause_lambda() == 0.6
     assert TunnelCase(bolts=None).pause_lambda() == LAMBDA_INSTALL
     assert TunnelCase(bolts=None, release_pause_lambda=0.9).pause_lambda() == 0.9
     rows = study.read_table(study.REPO / "studies" / "tunnel" / "lambda_install.table")
     pauses = {(r["support"], r["lambda_install"]):
-              run.lambda_install(study.case_from_row(r)) for r in rows}
+              study.case_from_row(r).pause_lambda() for r in rows}
     assert pauses[("none", 0.9)] == 0.9 and pauses[("none", 0.0)] == 0.0
     assert pauses[("bolts", 0.9)] == 0.9
     with pytest.raises(ValueError, match="release_pause_lambda.*\\[0, 1\\]"):
