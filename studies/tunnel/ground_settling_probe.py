@@ -37,7 +37,7 @@ from yade_scripts.common.atomic_write import write_csv  # noqa: E402
 from yade_scripts.common.progress import Progress  # noqa: E402
 from yade_scripts.common.provenance import REPO  # noqa: E402
 from yade_scripts.tunnel import ground as ground_stage, study  # noqa: E402
-from yade_scripts.tunnel.readings import release_at  # noqa: E402
+from yade_scripts.tunnel.readings import release_against  # noqa: E402
 
 OUT = REPO / "results" / "tunnel"
 CASES = OUT / "ground_settling_probe"
@@ -82,11 +82,7 @@ def collect():
     for extra, data in runs:
         rec = {"extra_settling_steps": extra, "case": data["name"],
                "git_revision": str(data.get("git_revision"))[:7]}
-        for lam in LAMBDAS:
-            for q in ("crown_inward_m", "mean_inward_m"):
-                v = release_at(data, lam)[q]
-                rec[f"{q[:-2]}_at_{lam:g}_m"] = v
-                rec[f"{q[:-2]}_change_at_{lam:g}"] = v / release_at(ref, lam)[q] - 1.0
+        rec.update(release_against(data, ref, LAMBDAS))
         w = study.case_wall(data)
         rec.update(final_settled=w["settled"], wall_max_m=w["max_wall_inward_m"],
                    wall_s=data["stages"]["total"]["wall_s"])

@@ -42,7 +42,7 @@ from yade_scripts.common.atomic_write import write_csv  # noqa: E402
 from yade_scripts.common.progress import Progress  # noqa: E402
 from yade_scripts.common.provenance import REPO  # noqa: E402
 from yade_scripts.tunnel import ground as ground_stage, study  # noqa: E402
-from yade_scripts.tunnel.readings import release_at  # noqa: E402
+from yade_scripts.tunnel.readings import release_against  # noqa: E402
 
 OUT = REPO / "results" / "tunnel"
 CASES = OUT / "step_ground_probe"
@@ -94,12 +94,7 @@ def collect():
         rec = {"step_safety": step, "ground_safety": ground, "case": data["name"],
                "dt_s": data["summary"].get("dt_s"),
                "git_revision": str(data.get("git_revision"))[:7]}
-        for lam in LAMBDAS:
-            for key in ("crown_inward_m", "mean_inward_m"):
-                v = release_at(data, lam)[key]
-                rec[f"{key[:-2]}_at_{lam:g}_m"] = v
-                rec[f"{key[:-2]}_change_at_{lam:g}"] = (v / release_at(ref, lam)[key] - 1.0
-                                                        if ref is not None else float("nan"))
+        rec.update(release_against(data, ref, LAMBDAS))
         rec["wall_s"] = data["stages"]["total"]["wall_s"]
         out.append(rec)
     t = pd.DataFrame(out)

@@ -42,6 +42,20 @@ def release_at(data: dict, lam: float) -> dict:
     return out
 
 
+def release_against(data: dict, ref: dict | None, lambdas) -> dict:
+    """A case's crown and perimeter-mean inward displacement at each lambda (m) and their
+    change against a reference case's (-; NaN without one): {crown_inward_at_<lam>_m,
+    crown_inward_change_at_<lam>, mean_inward_at_<lam>_m, mean_inward_change_at_<lam>}."""
+    out = {}
+    for lam in lambdas:
+        for q in ("crown_inward_m", "mean_inward_m"):
+            v = release_at(data, lam)[q]
+            out[f"{q[:-2]}_at_{lam:g}_m"] = v
+            out[f"{q[:-2]}_change_at_{lam:g}"] = (v / release_at(ref, lam)[q] - 1.0
+                                                  if ref is not None else float("nan"))
+    return out
+
+
 def bolt_model(data: dict) -> str:
     """A case's bolt model: "rigid" or "bonded", "" unsupported. Cases from before the
     rigid bolt landed (6c787c9) record none: they ran the bonded chain."""

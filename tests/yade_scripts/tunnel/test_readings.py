@@ -1,6 +1,8 @@
 """Readings of a stored case (tunnel.readings): the release curve is read at lambda itself,
 linear between its records whatever their grid, never past its end, and a bolted case is
 paired only with the unsupported case of the same ground and release."""
+import math
+
 import pytest
 
 from yade_scripts.tunnel import readings, study
@@ -66,3 +68,13 @@ def test_reference_key_of_an_unsupported_row_is_where_it_pauses():
     assert readings.reference_key(said_09) == readings.reference_key(dict(bolted, lambda_install=0.9))
     assert readings.reference_key(dict(none, timestep_safety=0.25)) != \
         readings.reference_key(none)
+
+
+def test_release_against_a_reference_and_without_one():
+    ref = dict(CASE, release_curve=[dict(r, crown_inward_m=2.0 * r["crown_inward_m"])
+                                    for r in CURVE])
+    got = readings.release_against(CASE, ref, (0.6, 1.0))
+    assert got["crown_inward_at_0.6_m"] == pytest.approx(0.7)
+    assert got["crown_inward_change_at_0.6"] == pytest.approx(-0.5)
+    assert got["mean_inward_change_at_1"] == pytest.approx(0.0)
+    assert math.isnan(readings.release_against(CASE, None, (0.6,))["crown_inward_change_at_0.6"])
