@@ -31,7 +31,7 @@ at the first step, and with nothing else changed the particles over the crown fe
 0.25 m within 5,000 steps (studies/tunnel/ground_creep_probe.py). Until 2026-12-24
 (GROUND_VERSION 1) every case started from such a reload, so every stored case before
 that counts this fall in its convergence. Building costs one ground per case (9,000
-steps at the default step, about 2 minutes), and ``ground_key`` still names the ground
+steps at the default step: 230-238 s beside another case), and ``ground_key`` still names the ground
 in each case's record.
 """
 from __future__ import annotations
