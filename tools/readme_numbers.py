@@ -1007,6 +1007,47 @@ def timestep_probe() -> str:
                   "revision", rows)
 
 
+def tunnel_built_ground() -> str:
+    """The support pair of each seed on the built ground (cases whose ground record holds
+    its key: GROUND_VERSION 2) beside the same case's last committed version on a
+    reloaded ground (git history): crown along the release, the bolts' effect, the final
+    wall maximum."""
+    import json
+    import subprocess
+    from yade_scripts.tunnel.study import case_wall, load_result
+
+    def reloaded(name):
+        path = f"results/tunnel/cases/{name}.json"
+        revs = subprocess.run(["git", "log", "--format=%H", "--", path], cwd=REPO,
+                              capture_output=True, text=True, check=True).stdout.split()
+        for rev in revs:
+            d = json.loads(subprocess.run(["git", "show", f"{rev}:{path}"], cwd=REPO,
+                                          capture_output=True, text=True, check=True).stdout)
+            if "key" not in d["ground"]:
+                return d
+        return None
+    rows = []
+    for seed in (1, 2, 3):
+        names = (f"bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3_s{seed}", f"none_ob86_lam0.3_s{seed}")
+        built = [load_result(n) for n in names]
+        if any(d is None or "key" not in d["ground"] for d in built):
+            continue
+        for tag, (b, u) in (("reloaded", [reloaded(n) for n in names]), ("built", built)):
+            if b is None or u is None:
+                continue
+            effect = " / ".join(_pct(_release_at(b, x)["crown_inward_m"]
+                                     / _release_at(u, x)["crown_inward_m"] - 1)
+                                for x in (0.6, 0.9, 1.0))
+            for support, d in (("bolts", b), ("none", u)):
+                crown = " | ".join(f"{_release_at(d, x)['crown_inward_m']:.3f}"
+                                   for x in (0.3, 0.6, 0.9, 1.0))
+                rows.append(f"{seed} | {tag} | {support} | {crown} | "
+                            f"{effect if support == 'bolts' else ''} | "
+                            f"{case_wall(d)['max_wall_inward_m']:.2f} | {d['git_revision'][:7]}")
+    return _table("seed | ground | support | crown at lambda 0.3 (m) | 0.6 | 0.9 | 1 | "
+                  "bolts vs none at 0.6 / 0.9 / 1 | final wall max (m) | revision", rows)
+
+
 def step_ground_probe() -> str:
     """The basic case (seed 1) at each time step on each ground
     (results/tunnel/step_ground_probe.csv): crown and perimeter mean along the release
@@ -1110,7 +1151,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
           "specimen_size": specimen_size,
           "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
-          "step_ground_probe": step_ground_probe,
+          "step_ground_probe": step_ground_probe, "tunnel_built_ground": tunnel_built_ground,
           "result_status": result_status,
           "tunnel_rerun": tunnel_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
