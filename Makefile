@@ -93,7 +93,7 @@ test-cpp: engines
 	ctest --test-dir $(BUILD) --output-on-failure
 
 test-py: engines
-	$(PY) -m pytest -q tests
+	$(PY) -m pytest -q --durations=15 tests
 
 test: test-cpp test-py
 

@@ -141,44 +141,50 @@ def test_reduced_closed_form_case_lands_near_the_analytic_convergence():
     assert all(b > a for a, b in zip(u[:-1], u[1:]))
 
 
-def test_a_case_starts_from_the_ground_at_rest():
-    """ground.ground gives the state that passed the geostatic criterion, in this process:
-    ten steps on, the unbalanced-force ratio is still near it. (A ground saved with O.save
-    and reloaded loses CPM's contact state, tunnel.ground: on the full scene the ratio
-    jumped from 9e-5 to 0.63 at the first step.)"""
-    from yade import O
-    from yade_scripts.common.equilibrium import movable, unbalanced_force_ratio
-    from yade_scripts.tunnel import ground
-    case = TunnelCase(geometry=GEOMETRY, control=CONTROL, bolts=None, name="reduced")
-    g = ground.ground(case)
-    assert g.record["unbalanced_ratio"] < CONTROL.geostatic.max_unbalanced_ratio
-    O.run(10, True)
-    assert unbalanced_force_ratio(movable(g.rock_ids)) < 2 * CONTROL.geostatic.max_unbalanced_ratio
-    O.reset()
-
-
-def test_excavation_replaces_the_removed_particles_loads_exactly():
-    """At lambda = 0 the perimeter carries what the removed particles pushed on it: the
-    scene's unbalanced force is what it was before the excavation."""
+@pytest.fixture(scope="module")
+def excavated():
+    """One reduced ground built in this process (about 17 s), measured at rest and then
+    excavated: the two tests below read it."""
     from yade import O
     from yade_scripts.common.equilibrium import movable, unbalanced_force_ratio
     from yade_scripts.tunnel import excavation, ground
     case = TunnelCase(geometry=GEOMETRY, control=CONTROL, bolts=None, name="reduced")
     g = ground.ground(case)
+    built_ratio = g.record["unbalanced_ratio"]
+    O.run(10, True)
+    ten_steps_on = unbalanced_force_ratio(movable(g.rock_ids))
     O.step()
     before = unbalanced_force_ratio(movable(g.rock_ids))
     opening = excavation.excavate(case, g)
     O.step()
     after = unbalanced_force_ratio(movable(opening.rock_ids))
-    assert after < max(10 * before, 1e-3)
+    yield {"built_ratio": built_ratio, "ten_steps_on": ten_steps_on, "before": before,
+           "after": after, "opening": opening}
+    O.reset()
+
+
+def test_a_case_starts_from_the_ground_at_rest(excavated):
+    """ground.ground gives the state that passed the geostatic criterion, in this process:
+    ten steps on, the unbalanced-force ratio is still near it. (A ground saved with O.save
+    and reloaded loses CPM's contact state, tunnel.ground: on the full scene the ratio
+    jumped from 9e-5 to 0.63 at the first step.)"""
+    limit = CONTROL.geostatic.max_unbalanced_ratio
+    assert excavated["built_ratio"] < limit
+    assert excavated["ten_steps_on"] < 2 * limit
+
+
+def test_excavation_replaces_the_removed_particles_loads_exactly(excavated):
+    """At lambda = 0 the perimeter carries what the removed particles pushed on it: the
+    scene's unbalanced force is what it was before the excavation."""
+    assert excavated["after"] < max(10 * excavated["before"], 1e-3)
     # Released loads point into the rock from the opening on average (compression).
+    opening = excavated["opening"]
     c = np.asarray(opening.centre)
     radial = opening.perimeter_xy0 - c
     radial /= np.linalg.norm(radial, axis=1)[:, None]
     assert np.mean(np.sum(opening.released_force_N * radial, axis=1)) > 0
     with pytest.raises(ValueError, match="lambda"):
         opening.set_release(1.5)
-    O.reset()
 
 
 def test_a_case_is_stored_and_drawn(bolted, unsupported, tmp_path):
