@@ -3,7 +3,7 @@
 Method. The tunnel study's scene and stages (studies/tunnel/tunnel.py), reduced
 (yade_scripts/tunnel/presets.py): an 80 m x 80 m domain of the calibrated tunnel_rock at
 2 m particles, gravity, fixed base, roller sides, free surface; a 16 m tunnel with its crown
-24 m deep. Stage 1, geostatic equilibrium (saved and reused); stage 2, the stress on the
+24 m deep. Stage 1, geostatic equilibrium (built in each case's process); stage 2, the stress on the
 opening released as (1 - lambda); stage 3, five 5 m radial bolts over the crown and
 sidewalls installed at lambda = 0.3, then release to lambda = 1 and cycle to equilibrium.
 The same ground is excavated twice: without support and with the bolts.
