@@ -72,3 +72,18 @@ results/tunnel/ground_settling_probe/settle5000_$(SGP_NAME)_s1.json: $(STALE_GAT
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/ground_settling_probe.py run 5000)
 results/tunnel/ground_settling_probe.csv: results/tunnel/ground_settling_probe/settle5000_$(SGP_NAME)_s1.json
 	$(YADE) -n -j1 -x studies/tunnel/ground_settling_probe.py collect
+
+# Why the ground is built per case: CPM's contact state before and after O.save / O.load
+# on the reduced ground (about 20 s).
+.PHONY: tunnel-save-reload-probe
+tunnel-save-reload-probe: results/tunnel/save_reload_probe.csv
+results/tunnel/save_reload_probe.csv: $(STALE_GATE) studies/tunnel/save_reload_probe.py \
+        data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(YADE) -n -j1 -x studies/tunnel/save_reload_probe.py
+
+# Does the reduced crown hold at full release, bolts or packing? (seeds 1-3, about 6 min)
+.PHONY: tunnel-reduced-collapse-probe
+tunnel-reduced-collapse-probe: results/tunnel/reduced_collapse_probe.csv
+results/tunnel/reduced_collapse_probe.csv: $(STALE_GATE) studies/tunnel/reduced_collapse_probe.py \
+        data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(YADE) -n -j1 -x studies/tunnel/reduced_collapse_probe.py
