@@ -87,3 +87,11 @@ tunnel-reduced-collapse-probe: results/tunnel/reduced_collapse_probe.csv
 results/tunnel/reduced_collapse_probe.csv: $(STALE_GATE) studies/tunnel/reduced_collapse_probe.py \
         data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
 	$(YADE) -n -j1 -x studies/tunnel/reduced_collapse_probe.py
+
+# Which action of a bolt moves the reduced wall: axial grip, transverse push, bending?
+# (seeds 1-3, five variants, about 30 minutes)
+.PHONY: tunnel-bolt-action-probe
+tunnel-bolt-action-probe: results/tunnel/bolt_action_probe.csv
+results/tunnel/bolt_action_probe.csv: $(STALE_GATE) studies/tunnel/bolt_action_probe.py \
+        data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(YADE) -n -j1 -x studies/tunnel/bolt_action_probe.py
