@@ -1048,6 +1048,59 @@ def tunnel_built_ground() -> str:
                   "bolts vs none at 0.6 / 0.9 / 1 | final wall max (m) | revision", rows)
 
 
+def tunnel_built_cases() -> str:
+    """Every bolted case of the tunnel tables that ran on a built ground (its ground record
+    holds its key: GROUND_VERSION 2), against the unsupported case it pairs with
+    (readings.reference_key, also on a built ground): crown along the release and the
+    change, the final wall maximum, cracks, and whether the case is up to date."""
+    from yade_scripts.tunnel import readings, study
+    rows = []
+    tables = sorted((REPO / "studies" / "tunnel").glob("*.table"),
+                    key=lambda t: (t.stem != "support", t.stem))   # the basic case: support
+    for t in tables:
+        if t.name == "grc_check.table":
+            continue
+        rows += [dict(r, table=t.stem) for r in study.read_table(t)]
+    cases = [(r, d) for r, d in readings.stored_cases(rows) if "key" in d["ground"]]
+    refs = {readings.reference_key(r): d for r, d in cases if r["support"] == "none"}
+    out = []
+    for r, d in sorted(cases, key=lambda c: (c[0]["table"] != "support", c[0]["table"],
+                                             int(c[0]["seed"]), c[1]["name"])):
+        if r["support"] == "none":
+            continue
+        ref = refs.get(readings.reference_key(r))
+        crown = " | ".join(f"{_release_at(d, x)['crown_inward_m']:.3f}" for x in (0.6, 0.9, 1.0))
+        change = (" / ".join(_pct(_release_at(d, x)["crown_inward_m"]
+                                  / _release_at(ref, x)["crown_inward_m"] - 1)
+                             for x in (0.6, 0.9, 1.0)) if ref is not None else "no reference yet")
+        status = reason_for(REPO / "results" / "tunnel" / "cases" / f"{d['name']}.json")
+        out.append(f"{r['table']} | {d['name']} | {bolt_model(d)} | {r['seed']} | {crown} | "
+                   f"{change} | {study.case_wall(d)['max_wall_inward_m']:.2f} | "
+                   f"{d['summary']['cracks']} | {d['git_revision'][:7]} | "
+                   f"{'up to date' if status is None else 'stale'}")
+    return _table("table | case | bolt model | seed | crown at lambda 0.6 (m) | 0.9 | 1 | "
+                  "vs unsupported at 0.6 / 0.9 / 1 | final wall max (m) | cracks | revision | "
+                  "status", out)
+
+
+def tunnel_reduced_probes() -> str:
+    """The reduced tunnel's bolt variants against none, seeds 1-3
+    (results/tunnel/bolt_action_probe.csv)."""
+    t = pd.read_csv(REPO / "results" / "tunnel" / "bolt_action_probe.csv")
+    rows = []
+    for _, r in t.iterrows():
+        cells = [f"{1e3 * r[f'crown_at_{lam}_m']:.1f}"
+                 + ("" if r["variant"] == "none" else f" ({_pct(r[f'crown_change_at_{lam}'])})")
+                 for lam in ("0.6", "0.9", "1")]
+        mean = f"{1e3 * r['mean_at_0.6_m']:.1f}" + (
+            "" if r["variant"] == "none" else f" ({_pct(r['mean_change_at_0.6'])})")
+        rows.append(f"{int(r['seed'])} | {r['variant']} | " + " | ".join(cells)
+                    + f" | {mean} | {int(r['cracks'])} | {r['max_bolt_force_N'] / 1e3:.0f} | "
+                    f"{str(r['git_revision'])[:7]}")
+    return _table("seed | bolts | crown at lambda 0.6 (mm, vs none) | 0.9 | 1 | perimeter mean "
+                  "at 0.6 (mm) | cracks | largest bolt force (kN, slab) | revision", rows)
+
+
 def step_ground_probe() -> str:
     """The basic case (seed 1) at each time step on each ground
     (results/tunnel/step_ground_probe.csv): crown and perimeter mean along the release
@@ -1152,6 +1205,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "specimen_size": specimen_size,
           "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
           "step_ground_probe": step_ground_probe, "tunnel_built_ground": tunnel_built_ground,
+          "tunnel_built_cases": tunnel_built_cases, "tunnel_reduced_probes": tunnel_reduced_probes,
           "result_status": result_status,
           "tunnel_rerun": tunnel_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
