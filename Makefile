@@ -58,7 +58,7 @@ help:
 	@echo "make tunnel-ground-settling-probe  the basic case on its ground cycled 5,000 steps more: has it settled enough? (results/tunnel/ground_settling_probe.csv)"
 	@echo "make tunnel-save-reload-probe  CPM contact state before and after O.save/O.load on the reduced ground: why the ground is built per case (results/tunnel/save_reload_probe.csv)"
 	@echo "make tunnel-reduced-collapse-probe  the reduced tunnel unsupported and bolted at seeds 1-3: does its crown hold at full release? (results/tunnel/reduced_collapse_probe.csv)"
-	@echo "make tunnel-bolt-action-probe  the reduced tunnel with rigid, transversely weak, axially weak, bonded and axially rigid bolts at seeds 1-3: which action moves the wall? (results/tunnel/bolt_action_probe.csv)"
+	@echo "make tunnel-bolt-action-probe  the reduced tunnel with rigid (light and heavy), transversely weak, axially weak, bonded and axially rigid bolts at seeds 1-3: which action moves the wall? (results/tunnel/bolt_action_probe.csv)"
 	@echo "make interface    every interface result: the four targets below (results/interface/)"
 	@echo "make interface-law  PIM invariance study, the law's own ratios (results/interface/invariance.*)"
 	@echo "make interface-boundary  interface direct shear read from the boundary (results/interface/boundary.*)"

@@ -89,7 +89,7 @@ results/tunnel/reduced_collapse_probe.csv: $(STALE_GATE) studies/tunnel/reduced_
 	$(YADE) -n -j1 -x studies/tunnel/reduced_collapse_probe.py
 
 # Which action of a bolt moves the reduced wall: axial grip, transverse push, bending?
-# (seeds 1-3, six variants, about 35 minutes)
+# (seeds 1-3, seven variants, about 40 minutes)
 .PHONY: tunnel-bolt-action-probe
 tunnel-bolt-action-probe: results/tunnel/bolt_action_probe.csv
 results/tunnel/bolt_action_probe.csv: $(STALE_GATE) studies/tunnel/bolt_action_probe.py \

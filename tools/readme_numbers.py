@@ -1089,6 +1089,11 @@ def tunnel_reduced_probes() -> str:
     t = pd.read_csv(REPO / "results" / "tunnel" / "bolt_action_probe.csv")
     rows = []
     for _, r in t.iterrows():
+        failed = r.get("failed")
+        if isinstance(failed, str) and failed:
+            rows.append(f"{int(r['seed'])} | {r['variant']} | {failed} | | | | | | "
+                        f"{str(r['git_revision'])[:7]}")
+            continue
         cells = [f"{1e3 * r[f'crown_at_{lam}_m']:.1f}"
                  + ("" if r["variant"] == "none" else f" ({_pct(r[f'crown_change_at_{lam}'])})")
                  for lam in ("0.6", "0.9", "1")]

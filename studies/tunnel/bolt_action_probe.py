@@ -17,6 +17,9 @@ ground built in its process, five bolt variants against no support:
     otherwise go with the normal force (Mohr-Coulomb);
   * rigid, axial weak: the interface shear stiffness / 100 (the transverse push alone);
   * bonded: the chain of bonded balls (parameters.BOLT_MODELS), which bends;
+  * rigid, heavy: the rigid bolt at the bonded chain's mass (bolt_density_factor
+    HEAVY_FACTOR; the bonded chain's balls are mass-scaled to run at the rock's step):
+    does the bonded bolt act by its bending or by its inertia?
   * axially rigid: rigid along its axis, free across it (no bending stiffness): each ball
     a free body at the mass its own interface springs allow at the rock's step, the
     chain's bonds erased, and after every step the balls' axial positions and velocities
@@ -45,7 +48,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
-from yade_scripts.common.guards import stable_timestep_s  # noqa: E402
+from yade_scripts.common.guards import RunawayError, stable_timestep_s  # noqa: E402
 from yade_scripts.common.progress import Progress  # noqa: E402
 from yade_scripts.common.scene import BOLT_GROUP  # noqa: E402
 from yade_scripts.tunnel import bolting  # noqa: E402
@@ -59,6 +62,8 @@ CSV = OUT / "bolt_action_probe.csv"
 LAMBDAS = (0.6, 0.9, 1.0)
 WEAK = 100.0                 # the factor a weakened stiffness is divided by (-)
 GRIP_COHESION_PA = 1e6       # keeps the axial grip of the transversely weak bolt (Pa)
+HEAVY_FACTOR = 211.0         # bonded chain's mass / rigid clump's on the reduced scene (-):
+                             # 1.55e7 against 7.35e4 kg per bolt, measured at seed 2
 SELF_AVOID_GROUP = 0b100     # the axially rigid balls' own collision bit: no ball-ball contacts
 AXIALLY_RIGID = "axially_rigid"
 
@@ -137,6 +142,16 @@ def axially_rigid_install(case, ground, opening, rock_ids):
 
 
 _ORIGINAL_INSTALL = bolting.install
+_bolt_mass_kg = {}
+
+
+def _recording(install):
+    """install, recording the mass that moves the first bolt (kg, in the slab)."""
+    def run(case, ground, opening, rock_ids):
+        system = install(case, ground, opening, rock_ids)
+        _bolt_mass_kg["kg"] = system.bolt_mass_kg(0)
+        return system
+    return run
 
 
 def max_statics_force_N(system) -> float:
@@ -159,6 +174,7 @@ def variants() -> dict:
             i0, shear_stiffness_N_per_m3=i0.shear_stiffness_N_per_m3 / WEAK)),
         "bonded": dataclasses.replace(QUICK_BOLTS, model="bonded"),
         AXIALLY_RIGID: QUICK_BOLTS,
+        "rigid_heavy": dataclasses.replace(QUICK_BOLTS, bolt_density_factor=HEAVY_FACTOR),
     }
 
 
@@ -166,11 +182,19 @@ def run_one(seed: int, name: str, bolts) -> dict:
     from yade import O
     case = quick_case(name=f"bolt_action_{name}_s{seed}", bolts=bolts,
                       geometry=dataclasses.replace(QUICK_GEOMETRY, seed=seed))
-    bolting.install = axially_rigid_install if name == AXIALLY_RIGID else _ORIGINAL_INSTALL
+    bolting.install = _recording(axially_rigid_install if name == AXIALLY_RIGID
+                                 else _ORIGINAL_INSTALL)
     try:
         result = run_case(case, Progress(case.name))
         max_force = (max_statics_force_N(_installed.pop("system")) if name == AXIALLY_RIGID
                      else result.summary.get("max_bolt_force_N", 0.0))
+    except RunawayError as stopped:
+        # The scene's guard stopped it: a row that says so, not a crashed probe.
+        O.reset()
+        row = {"seed": seed, "variant": name, "failed": str(stopped),
+               "bolt_mass_kg": _bolt_mass_kg.pop("kg", 0.0)}
+        print(row, flush=True)
+        return row
     finally:
         bolting.install = _ORIGINAL_INSTALL
     O.reset()
@@ -183,7 +207,8 @@ def run_one(seed: int, name: str, bolts) -> dict:
     row.update({"cracks": result.summary["cracks"],
                 "max_bolt_force_N": max_force,
                 "dt_s": result.stages["total"]["dt_s"],
-                "wall_s": result.stages["total"]["wall_s"]})
+                "bolt_mass_kg": _bolt_mass_kg.pop("kg", 0.0),
+                "wall_s": result.stages["total"]["wall_s"], "failed": ""})
     print(row, flush=True)
     return row
 
@@ -196,7 +221,8 @@ def against_none(rows: list) -> list:
         for lam in LAMBDAS:
             for q in ("crown", "mean"):
                 key = f"{q}_at_{lam:g}_m"
-                r[f"{q}_change_at_{lam:g}"] = (r[key] / base[key] - 1.0) if base else float("nan")
+                r[f"{q}_change_at_{lam:g}"] = (r[key] / base[key] - 1.0
+                                               if base and key in r else float("nan"))
     return rows
 
 
