@@ -76,22 +76,22 @@ results/tunnel/ground_settling_probe.csv: results/tunnel/ground_settling_probe/s
 # Why the ground is built per case: CPM's contact state before and after O.save / O.load
 # on the reduced ground (about 20 s).
 .PHONY: tunnel-save-reload-probe
-tunnel-save-reload-probe: results/tunnel/save_reload_probe.csv
-results/tunnel/save_reload_probe.csv: $(STALE_GATE) studies/tunnel/save_reload_probe.py \
+tunnel-save-reload-probe: results/tunnel/save_reload_probe_provenance.json
+results/tunnel/save_reload_probe_provenance.json: $(STALE_GATE) studies/tunnel/save_reload_probe.py \
         data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
-	$(YADE) -n -j1 -x studies/tunnel/save_reload_probe.py
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/save_reload_probe.py)
 
 # Does the reduced crown hold at full release, bolts or packing? (seeds 1-3, about 6 min)
 .PHONY: tunnel-reduced-collapse-probe
-tunnel-reduced-collapse-probe: results/tunnel/reduced_collapse_probe.csv
-results/tunnel/reduced_collapse_probe.csv: $(STALE_GATE) studies/tunnel/reduced_collapse_probe.py \
+tunnel-reduced-collapse-probe: results/tunnel/reduced_collapse_probe_provenance.json
+results/tunnel/reduced_collapse_probe_provenance.json: $(STALE_GATE) studies/tunnel/reduced_collapse_probe.py \
         data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
-	$(YADE) -n -j1 -x studies/tunnel/reduced_collapse_probe.py
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/reduced_collapse_probe.py)
 
 # Which action of a bolt moves the reduced wall: axial grip, transverse push, bending?
 # (seeds 1-3, seven variants, about 40 minutes)
 .PHONY: tunnel-bolt-action-probe
-tunnel-bolt-action-probe: results/tunnel/bolt_action_probe.csv
-results/tunnel/bolt_action_probe.csv: $(STALE_GATE) studies/tunnel/bolt_action_probe.py \
+tunnel-bolt-action-probe: results/tunnel/bolt_action_probe_provenance.json
+results/tunnel/bolt_action_probe_provenance.json: $(STALE_GATE) studies/tunnel/bolt_action_probe.py \
         data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
-	$(YADE) -n -j1 -x studies/tunnel/bolt_action_probe.py
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/bolt_action_probe.py)
