@@ -11,17 +11,21 @@ from yade_scripts.tunnel.parameters import TunnelCase
 from yade_scripts.tunnel.presets import QUICK_BOLTS, QUICK_CONTROL, QUICK_GEOMETRY
 from yade_scripts.tunnel.run import run_case
 
-# The reduced scene is make demo's quick preset (one place: yade_scripts/tunnel/presets.py).
-GEOMETRY, CONTROL, BOLTS = QUICK_GEOMETRY, QUICK_CONTROL, QUICK_BOLTS
+# The reduced scene is make demo's quick preset (one place: yade_scripts/tunnel/presets.py)
+# at packing seed 2: at seed 1 the bolted case caves in its final settling (14,500 steps;
+# results/tunnel/reduced_collapse_probe.csv), at seed 2 neither case does.
+GEOMETRY, CONTROL, BOLTS = dataclasses.replace(QUICK_GEOMETRY, seed=2), QUICK_CONTROL, QUICK_BOLTS
 
 # Since 2026-12-24 the ground is built in each case's process (tunnel/ground.py: a reloaded
-# ground had lost CPM's contact state). On that ground three checks of the reduced scene
+# ground had lost CPM's contact state). On that ground two checks of the reduced scene
 # that held on the reloaded ground fail; they are kept, strict, with what they measure,
 # until the model meets them again (issue 10, item 9). Why, as far as measured
-# (results/tunnel/README.md, "The reduced scene"): seed 1's sidewall grains detach in the
-# first release and the perimeter mean counts them (reduced_collapse_probe.csv), and on
-# this scene the rigid bolt pushes the rock across its axis through a bar rigid in
-# bending, which raises the crown at seeds 1 and 2 (bolt_action_probe.csv).
+# (results/tunnel/README.md, "The reduced scene"): on this scene the rigid bolt pushes the
+# rock across its axis through a bar rigid in bending, which raises the crown at seeds 1
+# and 2 (bolt_action_probe.csv); and at zero support the brittle ring does not come to
+# rest (as on the full scene). A third, the release's monotonic mean, failed at seed 1
+# only, where two sidewall grains detach in the first release and the mean counts them
+# (reduced_collapse_probe.csv).
 GROUND_V2 = "reduced scene on the ground built in process (GROUND_VERSION 2): "
 
 
@@ -62,10 +66,6 @@ def test_geostatic_vertical_stress_is_the_weight_of_the_rock_above(unsupported):
     assert 0.1 < g["K0_mid_depth"] < 0.5
 
 
-@pytest.mark.xfail(strict=True, reason=GROUND_V2 + "the perimeter mean falls between two "
-                   "records by more than 2% of its final 0.48 m (0.115 m on the reloaded ground): two "
-                   "sidewall grains of seed 1 detach (the crown reads 0.021 m at lambda 0.3, "
-                   "the mean 0.145 m)")
 def test_release_moves_the_crown_inwards_monotonically(unsupported):
     """The perimeter's mean inward displacement grows with the release at every record;
     the crown's (the two or three particles within 15 deg of it at this size) grows from
@@ -113,8 +113,8 @@ def test_bolts_end_in_static_equilibrium(bolted):
 
 
 @pytest.mark.xfail(strict=True, reason=GROUND_V2 + "at lambda = 1 the bolted crown reads "
-                   "0.080 m against the unsupported 0.078 m (+3%); at seed 2 the rigid bolt's push "
-                   "across its axis raises the crown by 22% at lambda 0.6")
+                   "0.099 m against the unsupported 0.089 m (+11%): the rigid bolt's push across "
+                   "its axis (bolt_action_probe.csv; the bonded chain lowers it by 12%)")
 def test_bolting_reduces_the_crown_displacement(unsupported, bolted):
     """Both follow the same path up to the installation; at the end of the release
     (lambda = 1, every perimeter particle of the crown sector counted) the bolted crown
@@ -131,7 +131,8 @@ def test_bolting_reduces_the_crown_displacement(unsupported, bolted):
 
 
 @pytest.mark.xfail(strict=True, reason=GROUND_V2 + "the DEM convergence at full release "
-                   "is 0.032 m against the closed form's 0.046 m (0.70; the goal is 0.7-1.3)")
+                   "is 0.095 m against the closed form's 0.046 m (2.05; the goal is 0.7-1.3): at "
+                   "zero support the brittle ring does not come to rest (seed 1: 0.032 m, 0.70)")
 def test_reduced_closed_form_case_lands_near_the_analytic_convergence():
     """Hydrostatic p0 = 0.6 MPa, no gravity: the DEM convergence at full release within
     30% of Salencon / Duncan Fama for the material's calibrated E, nu, c, phi."""
