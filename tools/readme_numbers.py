@@ -1014,6 +1014,7 @@ def tunnel_built_ground() -> str:
     wall maximum."""
     import json
     import subprocess
+    from yade_scripts.tunnel.readings import release_against
     from yade_scripts.tunnel.study import case_wall, load_result
 
     def reloaded(name):
@@ -1035,9 +1036,8 @@ def tunnel_built_ground() -> str:
         for tag, (b, u) in (("reloaded", [reloaded(n) for n in names]), ("built", built)):
             if b is None or u is None:
                 continue
-            effect = " / ".join(_pct(_release_at(b, x)["crown_inward_m"]
-                                     / _release_at(u, x)["crown_inward_m"] - 1)
-                                for x in (0.6, 0.9, 1.0))
+            a = release_against(b, u, (0.6, 0.9, 1.0))
+            effect = " / ".join(_pct(a[f"crown_inward_change_at_{x:g}"]) for x in (0.6, 0.9, 1.0))
             for support, d in (("bolts", b), ("none", u)):
                 crown = " | ".join(f"{_release_at(d, x)['crown_inward_m']:.3f}"
                                    for x in (0.3, 0.6, 0.9, 1.0))
@@ -1069,10 +1069,10 @@ def tunnel_built_cases() -> str:
         if r["support"] == "none":
             continue
         ref = refs.get(readings.reference_key(r))
-        crown = " | ".join(f"{_release_at(d, x)['crown_inward_m']:.3f}" for x in (0.6, 0.9, 1.0))
-        change = (" / ".join(_pct(_release_at(d, x)["crown_inward_m"]
-                                  / _release_at(ref, x)["crown_inward_m"] - 1)
-                             for x in (0.6, 0.9, 1.0)) if ref is not None else "no reference yet")
+        a = readings.release_against(d, ref, (0.6, 0.9, 1.0))
+        crown = " | ".join(f"{a[f'crown_inward_at_{x:g}_m']:.3f}" for x in (0.6, 0.9, 1.0))
+        change = (" / ".join(_pct(a[f"crown_inward_change_at_{x:g}"]) for x in (0.6, 0.9, 1.0))
+                  if ref is not None else "no reference yet")
         status = reason_for(REPO / "results" / "tunnel" / "cases" / f"{d['name']}.json")
         out.append(f"{r['table']} | {d['name']} | {bolt_model(d)} | {r['seed']} | {crown} | "
                    f"{change} | {study.case_wall(d)['max_wall_inward_m']:.2f} | "
@@ -1091,7 +1091,7 @@ def tunnel_reduced_probes() -> str:
     for _, r in t.iterrows():
         failed = r.get("failed")
         if isinstance(failed, str) and failed:
-            rows.append(f"{int(r['seed'])} | {r['variant']} | {failed} | | | | | | "
+            rows.append(f"{int(r['seed'])} | {r['variant']} | {failed} | | | | | | | "
                         f"{str(r['git_revision'])[:7]}")
             continue
         cells = [f"{1e3 * r[f'crown_at_{lam}_m']:.1f}"
@@ -1101,9 +1101,12 @@ def tunnel_reduced_probes() -> str:
             "" if r["variant"] == "none" else f" ({_pct(r['mean_change_at_0.6'])})")
         rows.append(f"{int(r['seed'])} | {r['variant']} | " + " | ".join(cells)
                     + f" | {mean} | {int(r['cracks'])} | {r['max_bolt_force_N'] / 1e3:.0f} | "
-                    f"{str(r['git_revision'])[:7]}")
+                    + (f"{r['interface_work_J'] / 1e3:.1f}"
+                       if r["variant"] != "none" and pd.notna(r.get("interface_work_J"))
+                       else "") + f" | {str(r['git_revision'])[:7]}")
     return _table("seed | bolts | crown at lambda 0.6 (mm, vs none) | 0.9 | 1 | perimeter mean "
-                  "at 0.6 (mm) | cracks | largest bolt force (kN, slab) | revision", rows)
+                  "at 0.6 (mm) | cracks | largest bolt force (kN, slab) | interface work on the "
+                  "bodies (kJ, slab) | revision", rows)
 
 
 def step_ground_probe() -> str:

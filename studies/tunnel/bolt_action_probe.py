@@ -29,7 +29,9 @@ ground built in its process, five bolt variants against no support:
     its axial force is the rigid bar's statics (``bolting.axial_forces``);
   * none.
 Read: the crown and perimeter mean at lambda 0.6, 0.9 and 1 (readings.release_at), the
-cracks and the largest bolt force; each against none at the same seed.
+cracks and the largest bolt force, each against none at the same seed; the mass that
+moves a bolt; the interface's work on the bodies (InterfaceWork: at or below zero for an
+interface that takes energy, as a passive one must).
 
 Run:  yade-double -n -j1 -x studies/tunnel/bolt_action_probe.py [SEED ...] [--variants=a,b]
       (about 12 min a seed, every variant)
@@ -143,13 +145,52 @@ def axially_rigid_install(case, ground, opening, rock_ids):
 
 _ORIGINAL_INSTALL = bolting.install
 _bolt_mass_kg = {}
+_interface_work = {}
+
+
+class InterfaceWork:
+    """The work the interface does on the bodies (J, in the slab): after each step the
+    last step's interface forces and torques (PimInterface.last_forces) times the bodies'
+    velocities after the step, times dt. A passive interface takes energy, so the sum
+    stays at or below zero (its positive part is stored spring energy given back)."""
+
+    def __init__(self, pim):
+        self.pim = pim
+        self.total_J = 0.0
+        self.given_back_J = 0.0
+
+    def accumulate(self):
+        from yade import O
+        if self.pim.last_forces is None:
+            return
+        rock_ids, f_rock, t_rock, node_ids, f_node = self.pim.last_forces
+        t_rock = np.asarray(t_rock)
+        power = 0.0
+        for k, i in enumerate(rock_ids):
+            s = O.bodies[int(i)].state
+            torque = t_rock[k] if t_rock.ndim == 1 else t_rock[k][2]
+            power += f_rock[k][0] * s.vel[0] + f_rock[k][1] * s.vel[1] + torque * s.angVel[2]
+        for k, i in enumerate(node_ids):
+            s = O.bodies[int(i)].state
+            power += f_node[k][0] * s.vel[0] + f_node[k][1] * s.vel[1]
+        self.total_J += power * O.dt
+        self.given_back_J += max(power, 0.0) * O.dt
 
 
 def _recording(install):
-    """install, recording the mass that moves the first bolt (kg, in the slab)."""
+    """install, recording the mass that moves the first bolt (kg, in the slab) and, from
+    then on, the interface's work on the bodies (InterfaceWork, run after every step)."""
     def run(case, ground, opening, rock_ids):
+        from yade import O
+        from yade import wrapper as w
         system = install(case, ground, opening, rock_ids)
         _bolt_mass_kg["kg"] = system.bolt_mass_kg(0)
+        work = InterfaceWork(system.pim)
+        _interface_work["work"] = work
+        import builtins
+        builtins._bolt_action_work = work.accumulate     # PyRunner runs in yade's namespace
+        O.engines = O.engines + [w.PyRunner(command="_bolt_action_work()", iterPeriod=1,
+                                            label="interface_work")]
         return system
     return run
 
@@ -191,6 +232,7 @@ def run_one(seed: int, name: str, bolts) -> dict:
     except RunawayError as stopped:
         # The scene's guard stopped it: a row that says so, not a crashed probe.
         O.reset()
+        _interface_work.pop("work", None)
         row = {"seed": seed, "variant": name, "failed": str(stopped),
                "bolt_mass_kg": _bolt_mass_kg.pop("kg", 0.0)}
         print(row, flush=True)
@@ -208,6 +250,9 @@ def run_one(seed: int, name: str, bolts) -> dict:
                 "max_bolt_force_N": max_force,
                 "dt_s": result.stages["total"]["dt_s"],
                 "bolt_mass_kg": _bolt_mass_kg.pop("kg", 0.0),
+                "interface_work_J": getattr(_interface_work.get("work"), "total_J", 0.0),
+                "interface_work_given_back_J":
+                    getattr(_interface_work.pop("work", None), "given_back_J", 0.0),
                 "wall_s": result.stages["total"]["wall_s"], "failed": ""})
     print(row, flush=True)
     return row

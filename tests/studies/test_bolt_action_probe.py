@@ -76,3 +76,25 @@ def test_rows_are_read_against_none_at_their_own_seed(probe):
     assert out[2]["crown_change_at_0.6"] == pytest.approx(0.5)
     assert out[0]["mean_change_at_1"] == pytest.approx(0.0)
     assert math.isnan(out[3]["crown_change_at_0.6"])
+
+
+def test_interface_work_is_force_times_velocity_and_negative_against_the_motion(probe, fresh_scene):
+    """A body moving at 2 m/s along x under an interface force of -5 N (against it) and a
+    bolt ball at rest under +5 N: over 10 steps of 1 ms the interface does -5 x 2 x 0.01
+    = -0.1 J on the bodies and gives nothing back."""
+    from types import SimpleNamespace
+
+    from yade import Vector3, utils
+    O = fresh_scene
+    rock = O.bodies.append(utils.sphere((0, 0, 0), 0.5))
+    ball = O.bodies.append(utils.sphere((2, 0, 0), 0.15))
+    O.bodies[rock].state.vel = Vector3(2.0, 0, 0)
+    O.dt = 1e-3
+    pim = SimpleNamespace(last_forces=(np.array([rock]), np.array([[-5.0, 0.0, 0.0]]),
+                                       np.array([0.0]), np.array([ball]),
+                                       np.array([[5.0, 0.0, 0.0]])))
+    work = probe.InterfaceWork(pim)
+    for _ in range(10):
+        work.accumulate()
+    assert work.total_J == pytest.approx(-0.1, rel=1e-12)
+    assert work.given_back_J == 0.0
