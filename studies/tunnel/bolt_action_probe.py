@@ -4,7 +4,7 @@ push, or its bending stiffness? (issue 10: the bolts' effect on the reduced scen
 Why. On the reduced scene (reduced_collapse_probe.py) the rigid bolts of the default
 model raised the crown's convergence at seed 2 by 22% at lambda 0.6 and doubled the
 perimeter mean, against the unsupported case on the same ground. A bolt at rest takes
-energy from the rock (measured: the interface did -40 kJ of work on the bodies at seed 2),
+energy from the rock (the interface's work on the bodies, ``InterfaceWork``: -40 kJ at seed 2),
 so this is not a bolt that pushes by itself; but a rigid clump is rigid in bending as
 well as along its axis, and its interface acts across the bolt (the normal springs, in the
 plane) as well as along it (the shear springs).
@@ -65,7 +65,7 @@ LAMBDAS = (0.6, 0.9, 1.0)
 WEAK = 100.0                 # the factor a weakened stiffness is divided by (-)
 GRIP_COHESION_PA = 1e6       # keeps the axial grip of the transversely weak bolt (Pa)
 HEAVY_FACTOR = 211.0         # bonded chain's mass / rigid clump's on the reduced scene (-):
-                             # 1.55e7 against 7.35e4 kg per bolt, measured at seed 2
+                             # 1.55e7 against 7.35e4 kg per bolt at seed 2 (bolt_mass_kg)
 SELF_AVOID_GROUP = 0b100     # the axially rigid balls' own collision bit: no ball-ball contacts
 AXIALLY_RIGID = "axially_rigid"
 
