@@ -69,7 +69,7 @@ py::dict contact_table(const InterfaceSystem& system) {
     });
     const py::ssize_t n = static_cast<py::ssize_t>(list.size());
     IdArray bolt(n), rock(n), side(n), slipping(n), bonded(n);
-    Array s(n), area(n), fn(n), gap(n);
+    Array s(n), area(n), fn(n), gap(n), slid(n);
     std::vector<Vec3> fs(n), normal(n), point(n);
     for (py::ssize_t i = 0; i < n; ++i) {
         const InterfaceContact& c = *list[i];
@@ -77,12 +77,14 @@ py::dict contact_table(const InterfaceSystem& system) {
         slipping.mutable_at(i) = c.force.slipping, bonded.mutable_at(i) = c.force.bonded;
         s.mutable_at(i) = c.arc_length, area.mutable_at(i) = c.area;
         fn.mutable_at(i) = c.force.normal_force, gap.mutable_at(i) = c.force.gap;
+        slid.mutable_at(i) = c.force.slip_distance;
         fs[i] = c.force.shear_force, normal[i] = c.normal, point[i] = c.contact_point;
     }
     py::dict d;
     d["bolt"] = bolt, d["rock_id"] = rock, d["side"] = side, d["slipping"] = slipping;
     d["bonded"] = bonded;
     d["arc_length_m"] = s, d["area_m2"] = area, d["normal_force_N"] = fn, d["gap_m"] = gap;
+    d["slip_distance_m"] = slid;
     d["shear_force_N"] = xy(fs), d["normal"] = xy(normal), d["contact_point_m"] = xy(point);
     return d;
 }
@@ -148,20 +150,23 @@ PYBIND11_MODULE(_pim, m) {
     m.doc() = "PIM bolt-rock interface law (C++17 core in engines/include/pim).";
 
     py::class_<InterfaceParameters>(m, "InterfaceParameters")
-        .def(py::init([](double kn, double ks, double mu, double c, bool brittle, double psi) {
-                 InterfaceParameters p{kn, ks, mu, c, brittle, psi};
+        .def(py::init([](double kn, double ks, double mu, double c, bool brittle, double psi,
+                         double slip_limit) {
+                 InterfaceParameters p{kn, ks, mu, c, brittle, psi, slip_limit};
                  p.validate();
                  return p;
              }),
              py::arg("normal_stiffness"), py::arg("shear_stiffness"),
              py::arg("friction_coefficient"), py::arg("cohesion"),
-             py::arg("cohesion_breaks_on_slip") = false, py::arg("dilation_angle_deg") = 0.0)
+             py::arg("cohesion_breaks_on_slip") = false, py::arg("dilation_angle_deg") = 0.0,
+             py::arg("dilation_slip_limit") = 0.0)
         .def_readonly("normal_stiffness", &InterfaceParameters::normal_stiffness)
         .def_readonly("shear_stiffness", &InterfaceParameters::shear_stiffness)
         .def_readonly("friction_coefficient", &InterfaceParameters::friction_coefficient)
         .def_readonly("cohesion", &InterfaceParameters::cohesion)
         .def_readonly("cohesion_breaks_on_slip", &InterfaceParameters::cohesion_breaks_on_slip)
-        .def_readonly("dilation_angle_deg", &InterfaceParameters::dilation_angle_deg);
+        .def_readonly("dilation_angle_deg", &InterfaceParameters::dilation_angle_deg)
+        .def_readonly("dilation_slip_limit", &InterfaceParameters::dilation_slip_limit);
 
     py::class_<Corrections>(m, "Corrections")
         .def(py::init<bool, bool, bool, bool, bool>(),

@@ -305,7 +305,46 @@ static void dilation_at_a_bond_break_counts_the_slide_only() {
     CHECK_NEAR(c.normal_force, fn + 2e8 * area * std::tan(10.0 * kPi / 180.0) * slide, 1e-9);
 }
 
+// A dilation that ends: with a slip limit s_d the contact opens by tan(psi) s up to s_d,
+// closes again by as much up to 2 s_d, then slides flat. The slip is read from outside
+// the law: the imposed shear displacement minus the shear spring's stretch F_s / (k_s A).
+static void dilation_with_a_slip_limit_peaks_and_ends() {
+    InterfaceParameters p{2e8, 1e8, 0.5, 0.0};
+    p.dilation_angle_deg = 10.0;
+    p.dilation_slip_limit = 1e-4;
+    const double area = 0.5, kn_a = 2e8 * area, ks_a = 1e8 * area;
+    const double tan_psi = std::tan(10.0 * kPi / 180.0);
+    auto triangle = [&](double s) { return s <= 1e-4 ? s : std::max(0.0, 2e-4 - s); };
+    ContactForce c;
+    update_contact(c, p, area, 1e-4, {});   // F_n = 1e4 N
+    const double f0 = c.normal_force;
+    double imposed = 0.0, peak = 0.0, slip_at_peak = 0.0;
+    for (int i = 0; i < 4000; ++i) {         // 4e-4 m of shear in 1e-7 m steps
+        update_contact(c, p, area, 0.0, {-1e-7, 0.0, 0.0});
+        imposed += 1e-7;
+        const double slip = imposed - norm(c.shear_force) / ks_a;
+        CHECK(std::fabs(c.slip_distance - slip) <= 1e-15);   // m, absolute
+        CHECK_NEAR(c.normal_force, f0 + kn_a * tan_psi * triangle(slip), 1e-6);
+        if (c.normal_force > peak) peak = c.normal_force, slip_at_peak = slip;
+    }
+    CHECK_NEAR(peak, f0 + kn_a * tan_psi * 1e-4, 1e-6 * peak);     // at s_d, as much as psi
+    CHECK(std::fabs(slip_at_peak - 1e-4) <= 2e-7);
+    CHECK(c.slip_distance > 2e-4);
+    CHECK_NEAR(c.normal_force, f0, 1e-9);                          // flat past 2 s_d
+    CHECK_NEAR(c.shear_force.x, 0.5 * f0, 1e-9);
+    // Bad input names the parameter and its unit.
+    InterfaceParameters bad = p;
+    bad.dilation_slip_limit = -1e-3;
+    bool threw = false;
+    try { bad.validate(); } catch (const std::invalid_argument& e) {
+        threw = std::string(e.what()).find("dilation_slip_limit") != std::string::npos &&
+                std::string(e.what()).find(" m,") != std::string::npos;
+    }
+    CHECK(threw);
+}
+
 int main() {
+    dilation_with_a_slip_limit_peaks_and_ends();
     dilation_at_a_bond_break_counts_the_slide_only();
     dilation_raises_the_normal_force_while_slipping();
     elastic_normal_loading_and_unloading();

@@ -21,6 +21,9 @@ class InterfaceParameters:
         is installed have any. False: Mohr-Coulomb with cohesion kept while slipping.
     dilation_angle_deg (deg): PFC's smooth-joint dilation: while a contact slips its normal
         force grows by k_n A tan(psi) times the slip (0: none; engines/include/pim).
+    dilation_slip_limit_m (m): the slip over which a contact dilates, as a rib of that
+        half-length is ridden over; over the next as much slip it closes again, then slides
+        flat, so the dilation ends and its load peaks (0: no end).
     """
 
     normal_stiffness_N_per_m3: float
@@ -29,6 +32,7 @@ class InterfaceParameters:
     cohesion_Pa: float = 0.0
     cohesion_breaks_on_slip: bool = False
     dilation_angle_deg: float = 0.0
+    dilation_slip_limit_m: float = 0.0
 
     def __post_init__(self):
         require_positive("interface normal_stiffness_N_per_m3", self.normal_stiffness_N_per_m3,
@@ -41,6 +45,7 @@ class InterfaceParameters:
                                    "deg")
         if psi >= 90.0:
             raise ValueError(f"interface dilation_angle_deg must be below 90 deg, got {psi!r}")
+        require_non_negative("interface dilation_slip_limit_m", self.dilation_slip_limit_m, "m")
 
     @classmethod
     def from_table(cls, values: dict) -> "InterfaceParameters":
@@ -65,7 +70,8 @@ class InterfaceParameters:
                                         self.shear_stiffness_N_per_m3,
                                         self.friction_coefficient, self.cohesion_Pa,
                                         bool(self.cohesion_breaks_on_slip),
-                                        float(self.dilation_angle_deg))
+                                        float(self.dilation_angle_deg),
+                                        float(self.dilation_slip_limit_m))
 
 
 @dataclass(frozen=True)

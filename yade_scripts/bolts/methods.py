@@ -709,6 +709,9 @@ def jcfpm_rock_values(cpm, packing, strength_scale: float = 1.0) -> dict:
 
 
 def _joint_values(interface) -> dict:
+    if interface.dilation_slip_limit_m > 0:
+        raise ValueError("YADE's smooth joint dilates without an end: interface "
+                         f"dilation_slip_limit_m must be 0 m, got {interface.dilation_slip_limit_m}")
     c = interface.cohesion_Pa
     return dict(jointNormalStiffness=interface.normal_stiffness_N_per_m3,
                 jointShearStiffness=interface.shear_stiffness_N_per_m3,

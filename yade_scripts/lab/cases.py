@@ -61,6 +61,8 @@ PARAMETERS = {
     "bond_shear_strength_Pa": ("Pa", ("body", "bond_shear_strength_Pa")),
     "bond_normal_stiffness_N_per_m3": ("N/m^3", ("body", "bond_normal_stiffness_N_per_m3")),
     "bond_shear_stiffness_N_per_m3": ("N/m^3", ("body", "bond_shear_stiffness_N_per_m3")),
+    "interface_dilation_angle_deg": ("deg", ("interface", "dilation_angle_deg")),
+    "interface_dilation_slip_limit_m": ("m", ("interface", "dilation_slip_limit_m")),
     "confining_stress_Pa": ("Pa", ("test", "confining_stress_Pa")),
     "velocity_m_per_s": ("m/s", ("test", None)),
     "bolt_density_scale": ("-", ("test", "bolt_density_scale")),
@@ -105,6 +107,19 @@ def table1_case(test: str):
                                         cohesion_breaks_on_slip=True)
         return PullOutTest(interface=interface, **PULLOUT_SETTINGS)
     return DirectShearTest(**SHEAR_SETTINGS)
+
+
+def table1_dilation_pullout(dilation_angle_deg: float, dilation_slip_limit_m: float):
+    """The pull-out by the paper's mechanism (issue 13 item 2): Table 1's interface as it
+    is (mu 0.83, c = 0, Table 1's k_n and k_s), the bolt included (the rock across it cut,
+    so the rock presses on its interface), and an interface that dilates by psi over a
+    slip limit and then closes (a rib ridden over): the two values Table 1 leaves free.
+    Cohesion, when a study sets one, is brittle (PFC's bonded smooth joint)."""
+    case = table1_case("pullout")
+    interface = dataclasses.replace(case.interface, cohesion_Pa=0.0,
+                                    dilation_angle_deg=float(dilation_angle_deg),
+                                    dilation_slip_limit_m=float(dilation_slip_limit_m))
+    return case.replace(interface=interface, included=True)
 
 
 def fitted_path(test: str):

@@ -28,7 +28,19 @@ struct ContactForce {
     double gap = 0.0;           // m, opening beyond the zero-force position (separated)
     bool slipping = false;      // shear force at the Coulomb limit after the last update
     bool bonded = true;         // cohesion intact (always, unless cohesion_breaks_on_slip)
+    double slip_distance = 0.0; // m, slip accumulated while slipping (drives the dilation)
 };
+
+// Normal opening (m) that dilation gives a contact over a slip `slip` after a slip
+// distance s: tan(psi) slip without an end; with a slip limit s_d the opening follows a
+// triangle of s, tan(psi) s up to s_d, back to 0 at 2 s_d, then 0 (the rib is behind).
+inline double dilation_opening(const InterfaceParameters& p, double s, double slip) {
+    const double t = std::tan(p.dilation_angle_deg * kPi / 180.0);
+    const double sd = p.dilation_slip_limit;
+    if (sd <= 0.0) return t * slip;
+    auto profile = [&](double x) { return t * (x <= sd ? x : std::max(0.0, 2.0 * sd - x)); };
+    return profile(s + slip) - profile(s);
+}
 
 // Shear and normal increments of one step and the surplus the Coulomb limit removed.
 struct LawResult {
@@ -111,11 +123,17 @@ inline LawResult update_contact(ContactForce& c, const InterfaceParameters& p, d
     out.shear_surplus = cap_shear(c, p, area);
     // Dilation: the slip of this step is the excess over the limit the step started
     // with (a bond's released cohesion is a drop of strength, not a slide) over k_s A;
-    // the interface opens by tan(psi) times it against the normal spring.
+    // the interface opens by the change of dilation_opening over it, against the normal
+    // spring (closing again past a slip limit, never into tension).
     if (c.slipping && p.dilation_angle_deg > 0.0) {
         const double slip =
             std::max(0.0, trial_magnitude - strength_before) / (p.shear_stiffness * area);
-        c.normal_force += kn_area * std::tan(p.dilation_angle_deg * kPi / 180.0) * slip;
+        const double opening = dilation_opening(p, c.slip_distance, slip);
+        c.slip_distance += slip;
+        if (opening >= 0.0)
+            c.normal_force += kn_area * opening;
+        else if (c.normal_force > 0.0)
+            c.normal_force = std::max(0.0, c.normal_force + kn_area * opening);
     }
     return out;
 }

@@ -23,6 +23,11 @@ struct InterfaceParameters {
     // opening as rough surfaces ride over each other, against the rock that confines it).
     // 0: no dilation.
     double dilation_angle_deg = 0.0;
+    // Slip (m) over which a contact dilates, as a rib or asperity of that half-length is
+    // ridden over: for the next as much slip the contact closes again by the same angle
+    // (the rib passed, or sheared off), then slides flat. So the dilation ends, and the
+    // load it added peaks at this slip. 0: no end (dilation for as long as it slips).
+    double dilation_slip_limit = 0.0;
 
     // Throws std::invalid_argument naming the parameter and its unit.
     void validate() const {
@@ -33,6 +38,8 @@ struct InterfaceParameters {
         require(cohesion >= 0, "cohesion", "Pa", ">= 0", cohesion);
         require(dilation_angle_deg >= 0 && dilation_angle_deg < 90, "dilation_angle_deg", "deg",
                 "in [0, 90)", dilation_angle_deg);
+        require(dilation_slip_limit >= 0, "dilation_slip_limit", "m", ">= 0",
+                dilation_slip_limit);
     }
 
     static void require(bool ok, const char* name, const char* unit, const char* rule,

@@ -15,6 +15,7 @@ from yade_scripts.bolts.interface import Corrections, InterfaceParameters
     ("cohesion_Pa", math.inf, "Pa"),
     ("dilation_angle_deg", -1.0, "deg"),
     ("dilation_angle_deg", 90.0, "deg"),
+    ("dilation_slip_limit_m", -1e-3, "m"),
 ])
 def test_bad_interface_parameters_name_parameter_and_unit(field, value, unit):
     good = dict(normal_stiffness_N_per_m3=2e8, shear_stiffness_N_per_m3=9e7,
@@ -42,3 +43,9 @@ def test_corrections_switch_off_one_by_one():
         for name in names:
             assert getattr(engine, name) is (name != off), (off, name)
         assert off not in one.label and all(n in one.label for n in names if n != off)
+
+
+def test_dilation_slip_limit_reaches_the_engine():
+    p = InterfaceParameters(2e8, 9e7, 0.83, dilation_angle_deg=2.0, dilation_slip_limit_m=3e-3)
+    engine = p.to_engine()
+    assert engine.dilation_slip_limit == 3e-3 and engine.dilation_angle_deg == 2.0
