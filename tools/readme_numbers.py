@@ -1048,11 +1048,10 @@ def tunnel_built_ground() -> str:
                   "bolts vs none at 0.6 / 0.9 / 1 | final wall max (m) | revision", rows)
 
 
-def tunnel_built_cases() -> str:
-    """Every bolted case of the tunnel tables that ran on a built ground (its ground record
-    holds its key: GROUND_VERSION 2), against the unsupported case it pairs with
-    (readings.reference_key, also on a built ground): crown along the release and the
-    change, the final wall maximum, cracks, and whether the case is up to date."""
+def _built_bolted_cases() -> list:
+    """(table row, case, has a pair?, readings against its unsupported pair) of every bolted
+    case of the tunnel tables that ran on a built ground (its ground record holds its key:
+    GROUND_VERSION 2); the pair is readings.reference_key's, also on a built ground."""
     from yade_scripts.tunnel import readings, study
     rows = []
     tables = sorted((REPO / "studies" / "tunnel").glob("*.table"),
@@ -1069,10 +1068,20 @@ def tunnel_built_cases() -> str:
         if r["support"] == "none":
             continue
         ref = refs.get(readings.reference_key(r))
-        a = readings.release_against(d, ref, (0.6, 0.9, 1.0))
+        out.append((r, d, ref is not None, readings.release_against(d, ref, (0.6, 0.9, 1.0))))
+    return out
+
+
+def tunnel_built_cases() -> str:
+    """Every bolted case of the tunnel tables that ran on a built ground, against the
+    unsupported case it pairs with (_built_bolted_cases): crown along the release and the
+    change, the final wall maximum, cracks, and whether the case is up to date."""
+    from yade_scripts.tunnel import study
+    out = []
+    for r, d, paired, a in _built_bolted_cases():
         crown = " | ".join(f"{a[f'crown_inward_at_{x:g}_m']:.3f}" for x in (0.6, 0.9, 1.0))
         change = (" / ".join(_pct(a[f"crown_inward_change_at_{x:g}"]) for x in (0.6, 0.9, 1.0))
-                  if ref is not None else "no reference yet")
+                  if paired else "no reference yet")
         status = reason_for(REPO / "results" / "tunnel" / "cases" / f"{d['name']}.json")
         out.append(f"{r['table']} | {d['name']} | {bolt_model(d)} | {r['seed']} | {crown} | "
                    f"{change} | {study.case_wall(d)['max_wall_inward_m']:.2f} | "
@@ -1081,6 +1090,37 @@ def tunnel_built_cases() -> str:
     return _table("table | case | bolt model | seed | crown at lambda 0.6 (m) | 0.9 | 1 | "
                   "vs unsupported at 0.6 / 0.9 / 1 | final wall max (m) | cracks | revision | "
                   "status", out)
+
+
+def tunnel_bolt_model_choice() -> str:
+    """The basic case (7 bolts, 8 m, 86 m) with the rigid and the bonded bolt on built
+    grounds: the crown change against the unsupported case, mean and sample standard
+    deviation over the seeds both models ran, at lambda 0.6, 0.9 and 1; and the
+    difference of the means against the larger of the two spreads."""
+    import numpy as np
+    basic = {}
+    for r, d, paired, a in _built_bolted_cases():
+        if not paired or r["table"] not in ("support", "bolt_stiffness"):
+            continue
+        if (int(r["n_bolts"]), float(r["length_m"]), float(r["overburden_m"])) != (7, 8.0, 86.0):
+            continue
+        basic.setdefault(bolt_model(d), {})[int(r["seed"])] = [
+            a[f"crown_inward_change_at_{x:g}"] for x in (0.6, 0.9, 1.0)]
+    if not {"rigid", "bonded"} <= set(basic):
+        return "(the basic case has not run with both bolt models on built grounds)"
+    seeds = sorted(set(basic["rigid"]) & set(basic["bonded"]))
+    stats = {m: (np.mean([basic[m][s] for s in seeds], axis=0),
+                 np.std([basic[m][s] for s in seeds], axis=0, ddof=1)) for m in basic}
+    rows = []
+    for k, lam in enumerate((0.6, 0.9, 1.0)):
+        (mr, sr), (mb, sb) = stats["rigid"], stats["bonded"]
+        diff = 100 * (mb[k] - mr[k])
+        rows.append(f"{lam:g} | {100 * mr[k]:+.1f} +- {100 * sr[k]:.1f}% | "
+                    f"{100 * mb[k]:+.1f} +- {100 * sb[k]:.1f}% | {diff:+.1f} | "
+                    f"{diff / (100 * max(sr[k], sb[k])):+.2f}")
+    return (_table("lambda | rigid: crown vs unsupported (mean +- sd) | bonded | bonded - "
+                   "rigid (points) | over the larger sd", rows)
+            + f"\n\nSeeds {', '.join(map(str, seeds))}; the rows of the table above.")
 
 
 def tunnel_reduced_probes() -> str:
@@ -1213,7 +1253,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "specimen_size": specimen_size,
           "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
           "step_ground_probe": step_ground_probe, "tunnel_built_ground": tunnel_built_ground,
-          "tunnel_built_cases": tunnel_built_cases, "tunnel_reduced_probes": tunnel_reduced_probes,
+          "tunnel_built_cases": tunnel_built_cases,
+          "tunnel_bolt_model_choice": tunnel_bolt_model_choice, "tunnel_reduced_probes": tunnel_reduced_probes,
           "result_status": result_status,
           "tunnel_rerun": tunnel_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
