@@ -744,6 +744,55 @@ def table1_mechanisms() -> str:
     return "\n".join(lines) + f"\n\nLab: {peak_lab:g} kN/m at {disp_lab:g} mm."
 
 
+def table1_pullout_fit() -> str:
+    """The pull-out by the paper's mechanism (results/pullout/table1_fit/fitted.json):
+    psi and the slip limit fitted on the mean of seeds 1-3, each seed against the lab,
+    and the load after the peak (the curve's shape, not fitted)."""
+    d = REPO / "results/pullout/table1_fit"
+    fit = json.loads((d / "fitted.json").read_text())
+    f, peak_lab, disp_lab = fit["fitted"], *_lab_targets("pullout")
+    rows = []
+    for seed, v in sorted(fit["achieved_by_seed"].items()):
+        curve = pd.read_csv(d / "runs" / f"{fit['best_run']}_s{seed}.csv")
+        run = json.loads((d / "runs" / f"{fit['best_run']}_s{seed}.json").read_text())
+        s = run["summary"]
+        end = curve.iloc[-1]
+        rows.append(f"{seed} | {v['peak_kN_per_m']:.1f} ({_pct(v['peak_kN_per_m'] / peak_lab - 1)})"
+                    f" | {v['disp_at_peak_mm']:.2f} ({_pct(v['disp_at_peak_mm'] / disp_lab - 1)})"
+                    f" | {end.load_kN_per_m:.1f} at {end.displacement_mm:.1f} | "
+                    f"{s['failure_mode']} | {s['cracks']} ({s.get('off_interface_cracks')}) | "
+                    f"{run['git_revision'][:7]}")
+    a = fit["achieved"]
+    rows.append(f"mean | {a['peak_kN_per_m']:.1f} ({_pct(fit['rel_errors']['peak_kN'])}) | "
+                f"{a['disp_at_peak_mm']:.2f} ({_pct(fit['rel_errors']['disp_at_peak_mm'])}) | | | |")
+    head = (f"psi = {f['interface_dilation_angle_deg']:.3g} deg over s_d = "
+            f"{1e3 * f['interface_dilation_slip_limit_m']:.3g} mm, fitted in {fit['runs']} runs "
+            f"of 3 seeds ({'accepted' if fit['accepted'] else 'not accepted'}: peak within 10%, "
+            f"displacement within 25%; seed spread of the peak "
+            f"{fit['seed_spread']['peak_kN_per_m_std']:.1f} kN/m). Lab: {peak_lab:g} kN/m at "
+            f"{disp_lab:g} mm.\n\n")
+    return head + _table("seed | peak (kN/m, vs lab) | at (mm, vs lab) | end of run (kN/m at mm) "
+                         "| failure | cracks (off the interface) | revision", rows)
+
+
+def table1_pullout_trends() -> str:
+    """The figure 7 trends with the mechanism (results/pullout/table1_fit/sensitivity.csv):
+    peak against each parameter, seed 1, psi and s_d kept."""
+    t = pd.read_csv(REPO / "results/pullout/table1_fit/sensitivity.csv")
+    rows = []
+    for name, g in t.groupby("parameter", sort=False):
+        g = g.sort_values("value")
+        base = g[g.base].peak_kN_per_m.iloc[0]
+        cells = "; ".join(f"{_stress(v) if name.endswith('_Pa') else f'{v:.3g}'}"
+                          f"{' (fitted case)' if b else ''}: {p:.1f}"
+                          for v, p, b in zip(g.value, g.peak_kN_per_m, g.base))
+        span = g.peak_kN_per_m.max() / g.peak_kN_per_m.min() - 1
+        rows.append(f"{name} | {cells} | {_pct(span)} | "
+                    f"{', '.join(sorted(set(g.failure_mode)))} | {base:.1f}")
+    return _table("parameter | peak (kN/m) at each value | max / min - 1 | failure modes | "
+                  "fitted case (kN/m)", rows)
+
+
 def _lab_targets(test: str) -> tuple:
     """(peak kN/m, displacement mm) of a lab test, by the package's own reader."""
     sys.path.insert(0, str(REPO))
@@ -1254,7 +1303,9 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
           "step_ground_probe": step_ground_probe, "tunnel_built_ground": tunnel_built_ground,
           "tunnel_built_cases": tunnel_built_cases,
-          "tunnel_bolt_model_choice": tunnel_bolt_model_choice, "tunnel_reduced_probes": tunnel_reduced_probes,
+          "tunnel_bolt_model_choice": tunnel_bolt_model_choice,
+          "table1_pullout_fit": table1_pullout_fit,
+          "table1_pullout_trends": table1_pullout_trends, "tunnel_reduced_probes": tunnel_reduced_probes,
           "result_status": result_status,
           "tunnel_rerun": tunnel_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")

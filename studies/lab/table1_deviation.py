@@ -17,12 +17,16 @@ The reasons are read from stored results, so a changed result changes the senten
     Table 1 bond carries before it breaks, and the direct shear with Table 1's strengths
     and the fitted one on bonds that break on force and moment
     (results/shear/table1_mechanisms/summary.csv, studies/lab/table1_shear.py).
+  * the pull-out by the paper's mechanism (test "pullout_mechanism": Table 1's interface,
+    the bolt included, a dilation that ends; studies/lab/table1_pullout_fit.py): its two
+    fitted values against the fit's own result (results/pullout/table1_fit/fitted.json).
 A field with no stored reason gets "no measured reason stored", so a new deviation cannot
 pass unexplained.
 
 Run: /usr/bin/python3 studies/lab/table1_deviation.py   (no YADE; reads stored results)
 """
 import dataclasses
+import json
 import math
 import os
 import sys
@@ -44,7 +48,7 @@ NO_REASON = "no measured reason stored"
 
 def _unit(name: str) -> str:
     for suffix, unit in (("_N_per_m3", "N/m^3"), ("_N_per_m", "N/m"), ("_Pa", "Pa"),
-                         ("_kg_per_m3", "kg/m^3"), ("_deg", "deg")):
+                         ("_kg_per_m3", "kg/m^3"), ("_deg", "deg"), ("_m", "m")):
         if name.endswith(suffix):
             return unit
     return "-"
@@ -165,13 +169,59 @@ def reasons(test: str, case) -> dict:
     return why
 
 
+MECHANISM_FIT = REPO / "results" / "pullout" / "table1_fit" / "fitted.json"
+
+
+def mechanism_case():
+    """The pull-out by the paper's mechanism with its fitted psi and s_d, or None."""
+    if not MECHANISM_FIT.exists():
+        return None
+    f = json.loads(MECHANISM_FIT.read_text())["fitted"]
+    return lab_cases.table1_dilation_pullout(f["interface_dilation_angle_deg"],
+                                             f["interface_dilation_slip_limit_m"])
+
+
+def mechanism_reasons() -> dict:
+    """Why the mechanism pull-out departs from Table 1, from its fit and the psi scan."""
+    d = json.loads(MECHANISM_FIT.read_text())
+    a, by = d["achieved"], d["achieved_by_seed"]
+    seeds = "; ".join(f"seed {k}: {v['peak_kN_per_m']:.1f} kN/m at {v['disp_at_peak_mm']:.2f} mm"
+                      for k, v in sorted(by.items()))
+    fit = (f"fitted with the slip limit to the lab's {d['targets']['peak_kN_per_m']:g} kN (per "
+           f"m of thickness) at {d['targets']['disp_at_peak_mm']:g} mm on the mean of seeds "
+           f"{', '.join(sorted(by))}: {a['peak_kN_per_m']:.1f} kN/m at "
+           f"{a['disp_at_peak_mm']:.2f} mm ({seeds}); Table 1 gives no dilation")
+    why = {"interface.dilation_angle_deg": fit, "interface.dilation_slip_limit_m": fit}
+    mech = _csv("results/pullout/table1_mechanisms/summary.csv")
+    if mech is not None:
+        r = mech[(mech.dilation_angle_deg == 0) & (mech.confining_stress_Pa == 0)]
+        if len(r):
+            why["interface.dilation_angle_deg"] += (
+                f"; without it the included bolt carries {r.peak_kN_per_m.iloc[0]:.1f} kN/m "
+                f"(c = 0 and no lateral stress: nothing presses on the interface)")
+    why["interface.cohesion_breaks_on_slip"] = (
+        "no effect at Table 1's c = 0; where the cohesion trend sets a cohesion it is brittle, "
+        "as PFC's bonded smooth joint")
+    why["included"] = ("the bar fills its hole (bolts/inclusion.py: the rock-rock bonds and "
+                       "contacts across the bolt are cut, no particle is removed), so the "
+                       "rock's stress reaches the interface; Table 1 has no such parameter")
+    return why
+
+
 def table() -> pd.DataFrame:
     rows = []
-    for test in lab_cases.TESTS:
-        case = lab_cases.base_case(test)
-        why = reasons(test, case)
-        for name, unit, used, paper in deviations(case, InterfaceParameters.paper_lab(test),
-                                                  BoltBodyParameters.paper_lab(test)):
+    runs = [(test, lab_cases.base_case(test), test) for test in lab_cases.TESTS]
+    if mechanism_case() is not None:
+        runs.append(("pullout_mechanism", mechanism_case(), "pullout"))
+    for test, case, table1 in runs:
+        why = reasons(table1, lab_cases.base_case(table1) if table1 != test else case)
+        if test == "pullout_mechanism":   # its mass scaling is the pull-out's, and its reason
+            why.update(mechanism_reasons())
+        found = deviations(case, InterfaceParameters.paper_lab(table1),
+                           BoltBodyParameters.paper_lab(table1))
+        if getattr(case, "included", False):
+            found.append(("included", "-", True, False))
+        for name, unit, used, paper in found:
             ratio = (used / paper if isinstance(used, float) and paper
                      else (math.inf if isinstance(used, float) else math.nan))
             rows.append({"test": test, "parameter": name, "unit": unit, "used": used,

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from yade_scripts.bolts.interface import Corrections
+from yade_scripts.bolts.interface import Corrections, InterfaceParameters
 from yade_scripts.bolts.interface_shear import (
     FAST, RESIDUAL, SLOW, SLOW_RAMP, InterfaceShearTest, block_stiffness_Pa_per_m,
     boundary_ratios, boundary_summary, interface_stiffness_in_series, run_interface_shear)
@@ -360,3 +360,26 @@ def test_boundary_read_outs_at_coarse_size(coarse_by_angle):
     r_off = boundary_ratios(off_test, off["boundary"], k_b)
     assert r_off["peak_over_expected"] < 0.9 and r_off["after_2d_over_expected"] < 0.9
     assert r_off["ks_over_input"] < 0.5
+
+
+# ---- a dilation that ends, read from the boundary -----------------------------------------
+def test_dilation_that_ends_lifts_the_platen_by_tan_psi_then_lets_it_down(fresh_scene):
+    """Under a constant normal load the interface's dilation shows as the platen's rise: by
+    tan(psi) times the slip up to the slip limit s_d, back down by 2 s_d (engines/include/
+    pim/contact_law.hpp: dilation_opening). Read from the platen, not from the law."""
+    psi_deg, s_d = 5.0, 0.25
+    interface = InterfaceParameters(2e8, 9e7, 0.83, 2e5, dilation_angle_deg=psi_deg,
+                                    dilation_slip_limit_m=s_d)
+    test = InterfaceShearTest(mean_diameter_m=0.375, seed=1, interface=interface)
+    c = run_interface_shear(test)["curve"]
+    u, rise = c["platen_disp_m"], c["platen_normal_disp_m"]
+    # Slip: the platen's travel less its elastic part at the peak (the interface and the
+    # block in series), read where the boundary shear stress first reaches 95% of its peak.
+    elastic = u[np.argmax(c["boundary_shear_stress_Pa"] >= 0.95 * test.expected_peak_Pa)]
+    top = int(np.argmax(rise))
+    tan_psi = math.tan(math.radians(psi_deg))
+    assert rise[top] == pytest.approx(tan_psi * s_d, rel=0.10)
+    assert u[top] - elastic == pytest.approx(s_d, rel=0.10)
+    after = u - elastic >= 2.0 * s_d + 0.05
+    assert after.any()
+    assert np.abs(rise[after]).max() < 0.15 * tan_psi * s_d
