@@ -169,21 +169,9 @@ def reasons(test: str, case) -> dict:
     return why
 
 
-MECHANISM_FIT = REPO / "results" / "pullout" / "table1_fit" / "fitted.json"
-
-
-def mechanism_case():
-    """The pull-out by the paper's mechanism with its fitted psi and s_d, or None."""
-    if not MECHANISM_FIT.exists():
-        return None
-    f = json.loads(MECHANISM_FIT.read_text())["fitted"]
-    return lab_cases.table1_dilation_pullout(f["interface_dilation_angle_deg"],
-                                             f["interface_dilation_slip_limit_m"])
-
-
 def mechanism_reasons() -> dict:
     """Why the mechanism pull-out departs from Table 1, from its fit and the psi scan."""
-    d = json.loads(MECHANISM_FIT.read_text())
+    d = json.loads(lab_cases.MECHANISM_FIT.read_text())
     a, by = d["achieved"], d["achieved_by_seed"]
     seeds = "; ".join(f"seed {k}: {v['peak_kN_per_m']:.1f} kN/m at {v['disp_at_peak_mm']:.2f} mm"
                       for k, v in sorted(by.items()))
@@ -211,8 +199,8 @@ def mechanism_reasons() -> dict:
 def table() -> pd.DataFrame:
     rows = []
     runs = [(test, lab_cases.base_case(test), test) for test in lab_cases.TESTS]
-    if mechanism_case() is not None:
-        runs.append(("pullout_mechanism", mechanism_case(), "pullout"))
+    if lab_cases.MECHANISM_FIT.exists():
+        runs.append(("pullout_mechanism", lab_cases.mechanism_case(), "pullout"))
     for test, case, table1 in runs:
         why = reasons(table1, lab_cases.base_case(table1) if table1 != test else case)
         if test == "pullout_mechanism":   # its mass scaling is the pull-out's, and its reason

@@ -122,6 +122,22 @@ def table1_dilation_pullout(dilation_angle_deg: float, dilation_slip_limit_m: fl
     return case.replace(interface=interface, included=True)
 
 
+MECHANISM_FIT = REPO / "results" / "pullout" / "table1_fit" / "fitted.json"
+
+
+def mechanism_case(seed: int = 1):
+    """``table1_dilation_pullout`` with the psi and s_d fitted by
+    studies/lab/table1_pullout_fit.py (results/pullout/table1_fit/fitted.json), on a
+    packing seed."""
+    if not MECHANISM_FIT.exists():
+        raise FileNotFoundError(f"{MECHANISM_FIT} is missing: run "
+                                f"studies/lab/table1_pullout_fit.py first")
+    note_input(MECHANISM_FIT)
+    f = json.loads(MECHANISM_FIT.read_text())["fitted"]
+    return with_packing_seed(table1_dilation_pullout(f["interface_dilation_angle_deg"],
+                                                     f["interface_dilation_slip_limit_m"]), seed)
+
+
 def fitted_path(test: str):
     return FITTED_DIR / f"{test}.json"
 
