@@ -46,6 +46,22 @@ $(T1_DIR)/summary.csv: studies/lab/table1_mechanisms.py $(LAB_DATA) $(PKG_SOURCE
 	$(YADE) -n -j1 -x studies/lab/table1_mechanisms.py --psi 0,10,1
 	$(YADE) -n -j1 -x studies/lab/table1_mechanisms.py --psi 0 --confining-MPa 1,2,4
 
+# Pull-out by the paper's mechanism (issue 13 item 2): Table 1's interface, the bolt
+# included, a dilation that ends; psi and s_d fitted on 3 seeds, then the figure 7 trends
+# (yade-batch, one thread each; a stored, up-to-date run is skipped).
+TF_DIR := results/pullout/table1_fit
+.PHONY: table1-pullout-fit table1-pullout-trends
+table1-pullout-fit: $(TF_DIR)/fitted.json
+$(TF_DIR)/fitted.json: $(STALE_GATE) studies/lab/table1_pullout_fit.py $(LAB_DATA) $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/table1_pullout_fit.py)
+table1-pullout-trends: $(TF_DIR)/sensitivity.csv
+$(TF_DIR)/sensitivity.csv: $(TF_DIR)/fitted.json studies/lab/table1_pullout_trends.py \
+        studies/lab/table1_pullout_trends.table $(PKG_SOURCES) | engines
+	@for f in $(wildcard $(TF_DIR)/trends/*.json); do $(PY) tools/stale.py $$f || rm -f $$f; done
+	yade-batch -j2 --job-threads=1 --log '$(TF_DIR)/trends/batch.@.log' \
+	    studies/lab/table1_pullout_trends.table studies/lab/table1_pullout_trends.py
+	$(YADE) -n -j1 -x studies/lab/table1_pullout_trends.py collect
+
 # Direct shear with Table 1's bolt bonds breaking on force, or on force and moment as
 # PFC's parallel bonds, and the fitted case on the parallel-bond rule (issue 13 item 3).
 TS_DIR := results/shear/table1_mechanisms
@@ -63,7 +79,7 @@ table1-deviation: results/lab/table1_deviation.csv
 results/lab/table1_deviation.csv: studies/lab/table1_deviation.py data/fitted/pullout.json \
         data/fitted/shear.json results/pullout/summary.csv results/pullout/quasi_static_checks.csv \
         results/shear/sensitivity.csv results/pullout/table1_mechanisms/summary.csv \
-        results/shear/table1_mechanisms/summary.csv
+        results/shear/table1_mechanisms/summary.csv $(wildcard $(TF_DIR)/fitted.json)
 	$(PY) studies/lab/table1_deviation.py
 
 # Each PIM correction alone off in the fitted pull-out and direct shear (issue 11 item 5),
