@@ -175,7 +175,7 @@ def mechanism_reasons() -> dict:
     a, by = d["achieved"], d["achieved_by_seed"]
     seeds = "; ".join(f"seed {k}: {v['peak_kN_per_m']:.1f} kN/m at {v['disp_at_peak_mm']:.2f} mm"
                       for k, v in sorted(by.items()))
-    fit = (f"fitted with the slip limit to the lab's {d['targets']['peak_kN_per_m']:g} kN (per "
+    fit = (f"psi and s_d fitted together to the lab's {d['targets']['peak_kN_per_m']:g} kN (per "
            f"m of thickness) at {d['targets']['disp_at_peak_mm']:g} mm on the mean of seeds "
            f"{', '.join(sorted(by))}: {a['peak_kN_per_m']:.1f} kN/m at "
            f"{a['disp_at_peak_mm']:.2f} mm ({seeds}); Table 1 gives no dilation")
