@@ -25,3 +25,22 @@ def test_seed_spread_is_the_sample_statistics():
     assert s["peak_kN_per_m_std"] == pytest.approx(10.0)  # ddof = 1
     assert (s["peak_kN_per_m_min"], s["peak_kN_per_m_max"]) == (130.0, 150.0)
     assert s["disp_at_peak_mm_mean"] == pytest.approx(4.0)
+
+
+def test_the_mechanism_pullout_keeps_table_1s_interface_and_adds_only_its_free_values():
+    """Issue 13 item 2: Table 1's interface as it is (mu, c = 0, k_n, k_s), the bolt
+    included, and only psi and s_d, the values Table 1 leaves free, set."""
+    from yade_scripts.bolts.interface import InterfaceParameters
+    case = cases.table1_dilation_pullout(0.9, 3.5e-3)
+    paper = InterfaceParameters.paper_lab("pullout")
+    for field in ("normal_stiffness_N_per_m3", "shear_stiffness_N_per_m3",
+                  "friction_coefficient", "cohesion_Pa"):
+        assert getattr(case.interface, field) == getattr(paper, field), field
+    assert paper.cohesion_Pa == 0.0
+    assert case.included
+    assert (case.interface.dilation_angle_deg, case.interface.dilation_slip_limit_m) == (0.9, 3.5e-3)
+    # A trend changes one value and keeps the fitted pair.
+    lateral = cases.with_parameter(case, "confining_stress_Pa", 2e6)
+    assert lateral.confining_stress_Pa == 2e6 and lateral.interface == case.interface
+    with pytest.raises(ValueError, match="dilation_slip_limit_m.*m"):
+        cases.with_parameter(case, "interface_dilation_slip_limit_m", -1e-3)
