@@ -152,7 +152,12 @@ def grc_seeds() -> str:
                     else "not recorded")
         lines.append(f"| {ob:g} | {seed} | {cells} | {final} | {cracked:.1f} | {plastic:.1f} | "
                      f"{ring_txt} | {rev} |")
-    return "\n".join(lines)
+    within = []
+    for lam in GRC_LAMBDAS:   # the goal: within 20% of the closed form
+        got = [r[2][lam] for r in rows if lam in r[2]]
+        ok = sum(abs(x - 1.0) <= 0.20 for x in got)
+        within.append(f"lambda {lam:g}: {ok} of {len(got)} ({min(got):.2f}-{max(got):.2f})")
+    return "\n".join(lines) + "\n\nWithin 20% of the closed form: " + "; ".join(within) + "."
 
 
 def grc_brittle() -> str:
