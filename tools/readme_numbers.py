@@ -770,11 +770,14 @@ def table1_pullout_fit() -> str:
     a = fit["achieved"]
     rows.append(f"mean | {a['peak_kN_per_m']:.1f} ({_pct(fit['rel_errors']['peak_kN'])}) | "
                 f"{a['disp_at_peak_mm']:.2f} ({_pct(fit['rel_errors']['disp_at_peak_mm'])}) | | | |")
+    old = json.loads((REPO / "data/fitted/pullout.json").read_text())["seed_spread"]
     head = (f"psi = {f['interface_dilation_angle_deg']:.3g} deg over s_d = "
             f"{1e3 * f['interface_dilation_slip_limit_m']:.3g} mm, fitted in {fit['runs']} runs "
             f"of 3 seeds ({'accepted' if fit['accepted'] else 'not accepted'}: peak within 10%, "
             f"displacement within 25%; seed spread of the peak "
-            f"{fit['seed_spread']['peak_kN_per_m_std']:.1f} kN/m). Lab: {peak_lab:g} kN/m at "
+            f"{fit['seed_spread']['peak_kN_per_m_std']:.1f} kN/m; the cohesion fit's seeds, "
+            f"data/fitted/pullout.json: {old['peak_kN_per_m_min']:.1f} to "
+            f"{old['peak_kN_per_m_max']:.1f} kN/m). Lab: {peak_lab:g} kN/m at "
             f"{disp_lab:g} mm.\n\n")
     return head + _table("seed | peak (kN/m, vs lab) | at (mm, vs lab) | end of run (kN/m at mm) "
                          "| failure | cracks (off the interface) | revision", rows)
@@ -792,10 +795,17 @@ def table1_pullout_trends() -> str:
                           f"{' (fitted case)' if b else ''}: {p:.1f}"
                           for v, p, b in zip(g.value, g.peak_kN_per_m, g.base))
         span = g.peak_kN_per_m.max() / g.peak_kN_per_m.min() - 1
-        rows.append(f"{name} | {cells} | {_pct(span)} | "
-                    f"{', '.join(sorted(set(g.failure_mode)))} | {base:.1f}")
-    return _table("parameter | peak (kN/m) at each value | max / min - 1 | failure modes | "
-                  "fitted case (kN/m)", rows)
+        at = " / ".join(f"{x:.2f}" for x in g.disp_at_peak_mm)
+        rows.append(f"{name} | {cells} | {_pct(span)} | {at} | "
+                    f"{', '.join(sorted(set(g.failure_mode)))} | "
+                    f"{int(g.off_interface_cracks.max())} | {base:.1f}")
+    lateral = t[t.parameter == "confining_stress_Pa"]
+    slope = np.polyfit(lateral.value / 1e6, lateral.peak_kN_per_m, 1)[0] if len(lateral) > 1 \
+        else float("nan")
+    return (_table("parameter | peak (kN/m) at each value | max / min - 1 | at (mm), in the "
+                   "same order | failure modes | most cracks off the interface | fitted case "
+                   "(kN/m)", rows)
+            + f"\n\nLateral stress: {slope:.1f} kN/m per MPa (least squares over its runs).")
 
 
 def _lab_targets(test: str) -> tuple:
@@ -1152,11 +1162,20 @@ def tunnel_bolt_model_choice() -> str:
     deviation over the seeds both models ran, at lambda 0.6, 0.9 and 1; and the
     difference of the means against the larger of the two spreads."""
     import numpy as np
+    from yade_scripts.tunnel import study
+    # The basic case is the support table's bolted row; a case is it when every column but
+    # the table's name, the seed and the bolt model matches (so the bolt_stiffness table's
+    # other caps and masses stay out).
+    same = ("study", "seed", "bolt_model", "table")
+    reference = next(r for r in study.read_table(REPO / "studies/tunnel/support.table")
+                     if r["support"] == "bolts")
+
+    def is_basic(r):
+        return all(str(r.get(k)) == str(v) for k, v in reference.items() if k not in same)
+
     basic = {}
     for r, d, paired, a in _built_bolted_cases():
-        if not paired or r["table"] not in ("support", "bolt_stiffness"):
-            continue
-        if (int(r["n_bolts"]), float(r["length_m"]), float(r["overburden_m"])) != (7, 8.0, 86.0):
+        if not paired or not is_basic(r):
             continue
         basic.setdefault(bolt_model(d), {})[int(r["seed"])] = [
             a[f"crown_inward_change_at_{x:g}"] for x in (0.6, 0.9, 1.0)]
