@@ -8,8 +8,8 @@ metre of thickness as the paper's PFC2D curves), by the quasi-Newton search of
 yade_scripts/lab/back_analysis.py, on the full-size scene of each study, each run the mean
 over packing seeds 1-3 (``lab_study.FIT_SEEDS``: one packing's fit does not hold on the
 next, issue 13 item 6), whose spread the fitted file records. Acceptance: the
-issue's bounds (peak within 10%, displacement within 25%); the search aims at half of
-them so the fitted case keeps a margin. A refit (after a change of the concrete or the
+issue's bounds (peak within 10%, displacement within 25%; ``back_analysis.LAB_ACCEPTANCE``);
+the search aims at half of them so the fitted case keeps a margin. A refit (after a change of the concrete or the
 scene) starts from the stored fit, a first fit from the physics estimate.
 
 Outputs
@@ -30,12 +30,9 @@ sys.path.insert(0, os.getcwd())  # yade -x: the package is found from the reposi
 import pandas as pd  # noqa: E402
 
 from yade_scripts.lab import cases as lab_study  # noqa: E402
-from yade_scripts.lab.back_analysis import Target, broyden_fit  # noqa: E402
+from yade_scripts.lab.back_analysis import fit_mean_of_seeds  # noqa: E402
 from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
 from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
-
-ACCEPT = {"peak_kN": 0.10, "disp_at_peak_mm": 0.25}
-AIM = 0.5  # aim at half the acceptance bounds
 
 # d log(peak, displacement) / d log(parameters): what the physics says before any run.
 JACOBIAN_GUESS = {
@@ -62,52 +59,29 @@ def start_point(test: str):
 
 def fit(test: str) -> dict:
     started = time.time()
-    peak_kN, disp_mm = lab_study.lab_targets(test)
-    targets = (Target("peak_kN", peak_kN, AIM * ACCEPT["peak_kN"]),
-               Target("disp_at_peak_mm", disp_mm, AIM * ACCEPT["disp_at_peak_mm"]))
 
-    log, by_seed = [], []
-
-    def run(params):
-        """The mean (peak kN/m, disp mm) over the fit's packing seeds."""
+    def measure_seeds(params, k):
+        """The k-th run on each of the fit's packing seeds, in turn."""
         measures = {}
         for seed in lab_study.FIT_SEEDS:
             case = lab_study.with_packing_seed(lab_study.base_case(test, fitted=params), seed)
             result = lab_study.run(case)
             print(f"[{test}] seed {seed} {params} -> {result.summary()}", flush=True)
             lab_study.save_run(REPO / "results" / test / "back_analysis_runs",
-                               f"run{len(log)}_s{seed}", case, result)
+                               f"run{k}_s{seed}", case, result)
             measures[seed] = lab_study.measured(result)
-        by_seed.append(measures)
-        spread = lab_study.seed_spread(list(measures.values()))
-        return spread["peak_kN_per_m_mean"], spread["disp_at_peak_mm_mean"]
+        return measures
 
     start, started_from = start_point(test)
-    params, outputs, converged = broyden_fit(run, start, targets,
-                                             JACOBIAN_GUESS[test], max_runs=6, log=log)
-    errors = {"peak_kN": outputs[0] / peak_kN - 1, "disp_at_peak_mm": outputs[1] / disp_mm - 1}
-    accepted = all(abs(errors[k]) <= ACCEPT[k] for k in ACCEPT)
-    for row, measures in zip(log, by_seed):  # each run's seeds beside its mean
-        for seed, (p, d) in measures.items():
-            row[f"peak_kN_per_m_s{seed}"], row[f"disp_at_peak_mm_s{seed}"] = p, d
-    # The seeds of the run whose parameters were returned (the best run, not the last).
-    fitted_run = next(m for r, m in zip(log, by_seed)
-                      if all(r[n] == v for n, v in params.items()))
+    found = fit_mean_of_seeds(measure_seeds, start, lab_study.lab_targets(test),
+                              JACOBIAN_GUESS[test], max_runs=6)
     out = REPO / "results" / test
-    write_csv(out / "back_analysis.csv", pd.DataFrame(log))
+    write_csv(out / "back_analysis.csv", pd.DataFrame(found.log))
     write_json(lab_study.fitted_path(test), {
-        "test": test, "fitted": params,
-        "achieved": {"peak_kN_per_m": outputs[0], "disp_at_peak_mm": outputs[1]},
-        "seeds": list(lab_study.FIT_SEEDS),
-        "achieved_by_seed": {str(k): {"peak_kN_per_m": p, "disp_at_peak_mm": d}
-                             for k, (p, d) in fitted_run.items()},
-        "seed_spread": lab_study.seed_spread(list(fitted_run.values())),
-        "targets": {"peak_kN_per_m": peak_kN, "disp_at_peak_mm": disp_mm},
-        "rel_errors": errors, "accepted_within": ACCEPT, "accepted": accepted,
-        "converged_within_aim": converged, "runs": len(log), "started_from": started_from,
-        **provenance({"targets": [t.__dict__ for t in targets], "start": start},
+        "test": test, "fitted": found.params, **found.record(), "started_from": started_from,
+        **provenance({"targets": [t.__dict__ for t in found.targets], "start": start},
                      wall_time_s=time.time() - started)})
-    return {"test": test, "params": params, "accepted": accepted}
+    return {"test": test, "params": found.params, "accepted": found.accepted}
 
 
 def fitted_table():

@@ -38,7 +38,6 @@ import pandas as pd  # noqa: E402
 from yade_scripts.lab import report as lab_report  # noqa: E402
 
 from yade_scripts.lab import cases as lab_study  # noqa: E402
-from yade_scripts.lab.pullout import held_boundaries  # noqa: E402
 from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E402
 
 TEST = "pullout"
@@ -76,10 +75,7 @@ def main(argv):
 
 def write_tables(case, result):
     """The base run's crack, slip and rock-displacement tables (the figures' data)."""
-    cr = result.cracks
-    write_csv(OUT / "cracks.csv", pd.DataFrame({"x_mm": cr["x_m"] * 1e3,
-                                                       "y_mm": cr["y_m"] * 1e3,
-                                                       "kind": cr["kind"]}))
+    lab_study.write_cracks(OUT / "cracks.csv", result.cracks)
     c = result.contacts
     shear = np.hypot(*c["shear_force_N"].T) / np.maximum(c["area_m2"], 1e-30)
     slip = pd.DataFrame({"depth_mm": (case.embedment_m - c["arc_length_m"]) * 1e3,
@@ -111,16 +107,10 @@ def figures(case):
     save_figure(fig, OUT / "curve.png")
     plt.close(fig)
 
-    x = 0.5 * case.width_m
-    w, h = case.width_m, case.height_m
     fig, ax = plt.subplots(figsize=(7, 4.6))
-    lab_report.plot_block_crack_map(
-        ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
-             "kind": cr.kind.to_numpy(dtype=object)},
-        bolts=[((x, h - case.embedment_m), (x, h + case.head_length_m))],
-        outline=(w, h), supports=held_boundaries(case),
+    lab_report.plot_pullout_crack_map(
+        ax, case, lab_study.read_cracks(OUT / "cracks.csv"),
         title=f"pull-out cracks at the end of the run ({len(cr)} cracked bonds)")
-    ax.set(xlim=(-10, w * 1e3 + 10), ylim=(-10, (h + case.head_length_m) * 1e3 + 10))
     fig.tight_layout()
     save_figure(fig, OUT / "cracks.png")
     plt.close(fig)

@@ -34,7 +34,6 @@ from yade_scripts.common.atomic_write import save_figure, write_csv  # noqa: E40
 from yade_scripts.common.provenance import REPO  # noqa: E402
 from yade_scripts.lab import cases  # noqa: E402
 from yade_scripts.lab import report as lab_report  # noqa: E402
-from yade_scripts.lab.pullout import held_boundaries  # noqa: E402
 
 OUT = REPO / "results" / "pullout" / "table1_mechanisms"
 
@@ -92,19 +91,11 @@ def figures(rows):
     worst = max(rows, key=lambda r: r["cracks"])
     path = OUT / f"{worst['case']}_cracks.csv"
     if worst["cracks"] and path.exists():
-        case = cases.table1_case("pullout")
-        cr = pd.read_csv(path)
+        cracks = cases.read_cracks(path)
         fig, ax = plt.subplots(figsize=(7, 4.6))
-        x = 0.5 * case.width_m
-        lab_report.plot_block_crack_map(
-            ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
-                 "kind": cr.kind.to_numpy(dtype=object)},
-            bolts=[((x, case.height_m - case.embedment_m),
-                    (x, case.height_m + case.head_length_m))],
-            outline=(case.width_m, case.height_m), supports=held_boundaries(case),
-            title=f"{worst['case']}: {len(cr)} cracked bonds at the end")
-        ax.set(xlim=(-10, case.width_m * 1e3 + 10),
-               ylim=(-10, (case.height_m + case.head_length_m) * 1e3 + 10))
+        lab_report.plot_pullout_crack_map(
+            ax, cases.table1_case("pullout"), cracks,
+            title=f"{worst['case']}: {len(cracks['kind'])} cracked bonds at the end")
         fig.tight_layout()
         save_figure(fig, OUT / "cracks.png")
         plt.close(fig)
@@ -124,11 +115,7 @@ def main(argv):
                     continue
                 case = table1_case(psi, included, conf)
                 result = cases.run(case)
-                cases.save_run(OUT, name, case, result)
-                cr = result.cracks
-                write_csv(OUT / f"{name}_cracks.csv",
-                          pd.DataFrame({"x_mm": cr["x_m"] * 1e3, "y_mm": cr["y_m"] * 1e3,
-                                        "kind": cr["kind"]}))
+                cases.save_run(OUT, name, case, result, with_cracks=True)
                 print(name, cases.measured(result), result.failure_mode, flush=True)
     collect()
 

@@ -34,13 +34,11 @@ import pandas as pd  # noqa: E402
 from yade_scripts.common.atomic_write import write_csv, write_json  # noqa: E402
 from yade_scripts.common.provenance import REPO, provenance  # noqa: E402
 from yade_scripts.lab import cases  # noqa: E402
-from yade_scripts.lab.back_analysis import Target, broyden_fit  # noqa: E402
+from yade_scripts.lab.back_analysis import fit_mean_of_seeds  # noqa: E402
 
 OUT = REPO / "results" / "pullout" / "table1_fit"
 RUNS = OUT / "runs"
 SCRIPT = REPO / "studies" / "lab" / "table1_pullout_fit.py"
-ACCEPT = {"peak_kN": 0.10, "disp_at_peak_mm": 0.25}  # the issue's bounds
-AIM = 0.5
 # Where the search starts: psi = 1 deg passed the lab's load near 4 mm without an end
 # (table1_mechanisms); the peak then sits near s_d, a little below the head's 4 mm
 # (the bolt's stretch and the block's give).
@@ -56,22 +54,14 @@ def case_for(params: dict, seed: int = 1):
     return cases.with_packing_seed(case, seed)
 
 
-def save_with_cracks(directory, name: str, case, result, extra: dict):
-    """``lab.cases.save_run`` and the run's cracked bonds at the end (<name>_cracks.csv)."""
-    cases.save_run(directory, name, case, result, extra)
-    cr = result.cracks
-    write_csv(directory / f"{name}_cracks.csv",
-              pd.DataFrame({"x_mm": cr["x_m"] * 1e3, "y_mm": cr["y_m"] * 1e3,
-                            "kind": cr["kind"]}))
-    print(name, cases.measured(result), result.failure_mode, flush=True)
-
-
 def run_one(psi_deg: float, slip_limit_m: float, seed: int, name: str):
     """One run, stored in runs/ (called in its own process)."""
     params = {"interface_dilation_angle_deg": psi_deg,
               "interface_dilation_slip_limit_m": slip_limit_m}
     case = case_for(params, seed)
-    save_with_cracks(RUNS, name, case, cases.run(case), {"fit_parameters": params})
+    result = cases.run(case)
+    cases.save_run(RUNS, name, case, result, {"fit_parameters": params}, with_cracks=True)
+    print(name, cases.measured(result), result.failure_mode, flush=True)
 
 
 def run_seeds(params: dict, k: int) -> dict:
@@ -98,40 +88,20 @@ def run_seeds(params: dict, k: int) -> dict:
 def fit():
     started = time.time()
     OUT.mkdir(parents=True, exist_ok=True)
-    peak_kN, disp_mm = cases.lab_targets("pullout")
-    targets = (Target("peak_kN", peak_kN, AIM * ACCEPT["peak_kN"]),
-               Target("disp_at_peak_mm", disp_mm, AIM * ACCEPT["disp_at_peak_mm"]))
-    log, by_seed = [], []
 
-    def run(params):
-        measures = run_seeds(params, len(log))
-        print(f"run{len(log)} {params} -> {measures}", flush=True)
-        by_seed.append(measures)
-        spread = cases.seed_spread(list(measures.values()))
-        return spread["peak_kN_per_m_mean"], spread["disp_at_peak_mm_mean"]
+    def measure_seeds(params, k):
+        measures = run_seeds(params, k)
+        print(f"run{k} {params} -> {measures}", flush=True)
+        return measures
 
-    params, outputs, converged = broyden_fit(run, START, targets, JACOBIAN_GUESS,
-                                             max_runs=6, log=log)
-    for row, measures in zip(log, by_seed):
-        for seed, (p, d) in measures.items():
-            row[f"peak_kN_per_m_s{seed}"], row[f"disp_at_peak_mm_s{seed}"] = p, d
-    k_best, fitted_run = next((r["run"], m) for r, m in zip(log, by_seed)
-                              if all(r[n] == v for n, v in params.items()))
-    errors = {"peak_kN": outputs[0] / peak_kN - 1, "disp_at_peak_mm": outputs[1] / disp_mm - 1}
-    write_csv(OUT / "back_analysis.csv", pd.DataFrame(log))
+    found = fit_mean_of_seeds(measure_seeds, START, cases.lab_targets("pullout"),
+                              JACOBIAN_GUESS, max_runs=6)
+    write_csv(OUT / "back_analysis.csv", pd.DataFrame(found.log))
     write_json(OUT / "fitted.json", {
-        "fitted": params, "best_run": f"run{k_best}",
-        "achieved": {"peak_kN_per_m": outputs[0], "disp_at_peak_mm": outputs[1]},
-        "achieved_by_seed": {str(s): {"peak_kN_per_m": p, "disp_at_peak_mm": d}
-                             for s, (p, d) in fitted_run.items()},
-        "seed_spread": cases.seed_spread(list(fitted_run.values())),
-        "targets": {"peak_kN_per_m": peak_kN, "disp_at_peak_mm": disp_mm},
-        "rel_errors": errors, "accepted_within": ACCEPT,
-        "accepted": all(abs(errors[k]) <= ACCEPT[k] for k in ACCEPT),
-        "converged_within_aim": converged, "runs": len(log),
-        **provenance({"start": START, "targets": [t.__dict__ for t in targets],
+        "fitted": found.params, **found.record(),
+        **provenance({"start": START, "targets": [t.__dict__ for t in found.targets],
                       "jacobian_guess": JACOBIAN_GUESS}, wall_time_s=time.time() - started)})
-    print("fitted", params, outputs, errors, flush=True)
+    print("fitted", found.params, found.outputs, found.rel_errors, flush=True)
 
 
 def main(argv):

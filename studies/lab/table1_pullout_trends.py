@@ -50,15 +50,6 @@ def trend_rows() -> list:
     return [{k: str(ast.literal_eval(v)) for k, v in zip(lines[0], row)} for row in lines[1:]]
 
 
-def _save(name: str, case, result, extra: dict):
-    cases.save_run(TRENDS, name, case, result, extra)
-    cr = result.cracks
-    write_csv(TRENDS / f"{name}_cracks.csv",
-              pd.DataFrame({"x_mm": cr["x_m"] * 1e3, "y_mm": cr["y_m"] * 1e3,
-                            "kind": cr["kind"]}))
-    print(name, cases.measured(result), result.failure_mode, flush=True)
-
-
 def run_row(parameter: str, value: str):
     """One row of the table (the fitted case, or one parameter changed); a stored run is
     not repeated."""
@@ -73,7 +64,9 @@ def run_row(parameter: str, value: str):
         case, extra = cases.with_parameter(base, parameter, v), {"parameter": parameter,
                                                                    "value": v}
     if not (TRENDS / f"{name}.json").exists():
-        _save(name, case, cases.run(case), extra)
+        result = cases.run(case)
+        cases.save_run(TRENDS, name, case, result, extra, with_cracks=True)
+        print(name, cases.measured(result), result.failure_mode, flush=True)
 
 
 def _value_of(d: dict, parameter: str) -> float:
@@ -133,16 +126,28 @@ def _figures(fit_data: dict, table: pd.DataFrame):
     save_figure(fig, OUT / "curves.png")
     plt.close(fig)
     params = list(dict.fromkeys(table.parameter))
-    fig, axes = plt.subplots(1, len(params), figsize=(3.2 * len(params), 3.2), squeeze=False)
-    for ax, name in zip(axes[0], params):
+    from yade_scripts.lab import report as lab_report
+    ncol = 2
+    nrow = -(-len(params) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(9.5, 3.4 * nrow), squeeze=False)
+    for ax, name in zip(axes.flat, params):
         t = table[table.parameter == name]
-        ax.plot(t.value, t.peak_kN_per_m, "o-")
+        label, factor = lab_report.parameter_axis(name)
+        ax.plot(t.value * factor, t.peak_kN_per_m, "o-", label="model (seed 1)")
         b = t[t.base]
-        ax.plot(b.value, b.peak_kN_per_m, "rs", label="fitted case")
-        ax.axhline(peak, color="k", ls=":", lw=1, label="lab")
-        ax.set(xlabel=f"{name} ({cases.PARAMETERS[name][0]})", ylabel="peak (kN per m)")
-        ax.legend(fontsize=6)
-    fig.suptitle("pull-out by dilation and inclusion, one parameter changed (seed 1)")
+        ax.plot(b.value * factor, b.peak_kN_per_m, "rs", label="fitted case")
+        ax.axhline(peak, color="k", ls=":", lw=1, label=f"lab peak {peak:g} kN (per m)")
+        change = t.peak_kN_per_m.max() / t.peak_kN_per_m.min() - 1
+        ax.set(xlabel=label, ylabel="peak (kN per m of thickness)",
+               title=f"peak {t.peak_kN_per_m.min():.0f}-{t.peak_kN_per_m.max():.0f} kN/m "
+                     f"(+{100 * change:.0f}%)")
+        ax.title.set_fontsize(9)
+        ax.legend(fontsize=7)
+    for ax in axes.flat[len(params):]:
+        ax.set_visible(False)
+    fig.suptitle("pull-out by dilation and inclusion: the peak against one parameter, the "
+                 "others as fitted\n(the lab's 3D force is read per m of thickness, the "
+                 "paper's PFC2D convention)", fontsize=10)
     fig.tight_layout()
     save_figure(fig, OUT / "sensitivity.png")
     plt.close(fig)
@@ -153,25 +158,20 @@ def _crack_maps(table: pd.DataFrame, plt):
     """The fitted case's cracks and those of the trend run with the most cracks off the
     interface, on the block with its bearing plate."""
     from yade_scripts.lab import report as lab_report
-    from yade_scripts.lab.pullout import held_boundaries
-    worst = table[~table.base].sort_values("off_interface_cracks").iloc[-1]
+    worst = table[~table.base].sort_values(["off_interface_cracks", "cracks"]).iloc[-1]
     worst_name = f"{worst.parameter}={worst.value:.4g}"
     case = cases.mechanism_case()
-    x = 0.5 * case.width_m
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.4))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
     for ax, name in zip(axes, (FITTED_CASE, worst_name)):
-        cr = pd.read_csv(TRENDS / f"{name}_cracks.csv")
+        cracks = cases.read_cracks(TRENDS / f"{name}_cracks.csv")
         d = json.loads((TRENDS / f"{name}.json").read_text())["summary"]
-        lab_report.plot_block_crack_map(
-            ax, {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
-                 "kind": cr.kind.to_numpy(dtype=object)},
-            bolts=[((x, case.height_m - case.embedment_m),
-                    (x, case.height_m + case.head_length_m))],
-            outline=(case.width_m, case.height_m), supports=held_boundaries(case),
-            title=f"{name}: {d['failure_mode']}, {len(cr)} cracked bonds "
-                  f"({d['off_interface_cracks']} off the interface)")
-        ax.set(xlim=(-10, case.width_m * 1e3 + 10),
-               ylim=(-10, (case.height_m + case.head_length_m) * 1e3 + 10))
+        what = ("the fitted case" if name == FITTED_CASE
+                else lab_report.parameter_value_text(worst.parameter, worst.value))
+        lab_report.plot_pullout_crack_map(
+            ax, case, cracks,
+            title=f"{what}: failure {d['failure_mode']}\n{len(cracks['kind'])} cracked bonds, "
+                  f"{d['off_interface_cracks']} off the interface")
+        ax.title.set_fontsize(10)
     fig.tight_layout()
     save_figure(fig, OUT / "cracks.png")
     plt.close(fig)

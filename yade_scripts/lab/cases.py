@@ -29,12 +29,13 @@ import json
 import math
 
 import numpy as np
+import pandas as pd
 
 from .direct_shear import DirectShearTest, run_direct_shear
 from ..bolts.interface import InterfaceParameters
 from ..common.conventions import force_per_unit_thickness
 from ..common.paper_data import DATA_DIR as PAPER_DIR
-from ..common.atomic_write import write_json, write_text
+from ..common.atomic_write import write_csv, write_json, write_text
 from ..common.provenance import REPO, note_input, provenance
 from .pullout import PullOutTest, run_pullout
 
@@ -194,15 +195,6 @@ def with_packing_seed(case, seed: int):
     raise TypeError(f"not a lab case: {type(case).__name__}")
 
 
-def seed_spread(measures) -> dict:
-    """Mean, sample standard deviation and range of [(peak kN/m, disp mm)] over seeds."""
-    a = np.asarray(measures, float).reshape(-1, 2)
-    std = a.std(axis=0, ddof=1) if len(a) > 1 else np.zeros(2)
-    return {"peak_kN_per_m_mean": float(a[:, 0].mean()), "peak_kN_per_m_std": float(std[0]),
-            "peak_kN_per_m_min": float(a[:, 0].min()), "peak_kN_per_m_max": float(a[:, 0].max()),
-            "disp_at_peak_mm_mean": float(a[:, 1].mean()), "disp_at_peak_mm_std": float(std[1])}
-
-
 def run_other_seeds(case, runs_dir, name: str = "base") -> list:
     """Run the case on every FIT_SEEDS seed but its own (1), store each as
     ``<name>_s<seed>`` in runs_dir and return their summary rows: the seed spread the
@@ -247,10 +239,27 @@ def case_parameters(case) -> dict:
     return json.loads(json.dumps(d, default=str))
 
 
-def save_run(directory, name: str, case, result, extra: dict | None = None):
+def write_cracks(path, cracks: dict):
+    """A run's cracked bonds at the end (``result.cracks``: x_m, y_m, kind) as a CSV in mm."""
+    write_csv(path, pd.DataFrame({"x_mm": cracks["x_m"] * 1e3, "y_mm": cracks["y_m"] * 1e3,
+                                  "kind": cracks["kind"]}))
+
+
+def read_cracks(path) -> dict:
+    """The cracks written by ``write_cracks``, back in ``result.cracks``' form (m)."""
+    cr = pd.read_csv(path)
+    return {"x_m": cr.x_mm.to_numpy() / 1e3, "y_m": cr.y_mm.to_numpy() / 1e3,
+            "kind": cr.kind.to_numpy(dtype=object)}
+
+
+def save_run(directory, name: str, case, result, extra: dict | None = None, *,
+             with_cracks: bool = False):
     """Store one run: <name>.json (summary, parameters, provenance) and <name>.csv (the
-    load-displacement curve, at most ~400 rows), written then renamed."""
+    load-displacement curve, at most ~400 rows), written then renamed; with_cracks: also
+    <name>_cracks.csv, its cracked bonds at the end (``write_cracks``)."""
     directory.mkdir(parents=True, exist_ok=True)
+    if with_cracks:
+        write_cracks(directory / f"{name}_cracks.csv", result.cracks)
     disp, load = load_curve(result)
     stride = max(1, len(disp) // 400)
     keep = np.unique(np.r_[np.arange(0, len(disp), stride), np.argmax(load), len(disp) - 1])

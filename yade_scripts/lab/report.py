@@ -30,6 +30,35 @@ def write_summary(test: str, rows: list):
     return table
 
 
+# How a figure names a lab parameter: (words, unit shown, factor from the SI value).
+AXIS_LABELS = {
+    "interface_friction_coefficient": ("interface friction coefficient", "-", 1.0),
+    "interface_cohesion_Pa": ("interface cohesion", "MPa", 1e-6),
+    "interface_normal_stiffness_N_per_m3": ("interface normal stiffness k_n", "GN/m$^3$", 1e-9),
+    "interface_shear_stiffness_N_per_m3": ("interface shear stiffness k_s", "GN/m$^3$", 1e-9),
+    "interface_dilation_angle_deg": ("interface dilation angle", "deg", 1.0),
+    "interface_dilation_slip_limit_m": ("dilation slip limit", "mm", 1e3),
+    "bond_normal_strength_Pa": ("bolt bond normal strength", "MPa", 1e-6),
+    "bond_shear_strength_Pa": ("bolt bond shear strength", "MPa", 1e-6),
+    "confining_stress_Pa": ("lateral stress on the block's sides", "MPa", 1e-6),
+}
+
+
+def parameter_axis(name: str) -> tuple:
+    """(axis label with its unit, factor from the SI value) of a parameter of
+    ``lab.cases.PARAMETERS``; a parameter without words here is shown by its name."""
+    if name in AXIS_LABELS:
+        words, unit, factor = AXIS_LABELS[name]
+        return f"{words} ({unit})", factor
+    return f"{name} ({lab_study.PARAMETERS[name][0]})", 1.0
+
+
+def parameter_value_text(name: str, value: float) -> str:
+    """A parameter's value in words and the figure's unit, e.g. 'interface cohesion 1 MPa'."""
+    words, unit, factor = AXIS_LABELS.get(name, (name, lab_study.PARAMETERS[name][0], 1.0))
+    return f"{words} {value * factor:.3g}" + ("" if unit == "-" else f" {unit}")
+
+
 def lab_peak_label(target) -> str:
     """The lab's peak as what it is: a force on a 3D specimen (kN), which the paper's
     PFC2D convention compares with the model's load per metre of slab thickness."""
@@ -62,6 +91,16 @@ def plot_block_crack_map(ax, cracks: dict, bolts=(), *, outline, supports=(), ti
         ax.plot([x0 * 1e3, x1 * 1e3], [y0 * 1e3, y1 * 1e3], "-", color=colours[label], lw=5,
                 alpha=0.6, solid_capstyle="butt", label=label if first else None)
     plot_crack_map(ax, cracks, bolts, title=title)
+
+
+def plot_pullout_crack_map(ax, case, cracks: dict, title=""):
+    """The pull-out block's crack map: the block with its bearing plate and fixed base,
+    and the bolt from its embedded end to its head (case: a PullOutTest)."""
+    from .pullout import held_boundaries
+    x, w, h = 0.5 * case.width_m, case.width_m, case.height_m
+    plot_block_crack_map(ax, cracks, bolts=[((x, h - case.embedment_m), (x, h + case.head_length_m))],
+                         outline=(w, h), supports=held_boundaries(case), title=title)
+    ax.set(xlim=(-10, w * 1e3 + 10), ylim=(-10, (h + case.head_length_m) * 1e3 + 10))
 
 
 def index_after_failure(load, drop=0.5) -> int:

@@ -19,12 +19,14 @@ def test_a_bad_seed_is_refused_with_its_name():
             cases.with_packing_seed(cases.table1_case("pullout"), bad)
 
 
-def test_seed_spread_is_the_sample_statistics():
-    s = cases.seed_spread([(130.0, 4.0), (140.0, 4.2), (150.0, 3.8)])
-    assert s["peak_kN_per_m_mean"] == pytest.approx(140.0)
-    assert s["peak_kN_per_m_std"] == pytest.approx(10.0)  # ddof = 1
-    assert (s["peak_kN_per_m_min"], s["peak_kN_per_m_max"]) == (130.0, 150.0)
-    assert s["disp_at_peak_mm_mean"] == pytest.approx(4.0)
+def test_cracks_written_and_read_back_keep_position_and_kind(tmp_path):
+    import numpy as np
+    cracks = {"x_m": np.array([0.1, 0.4005]), "y_m": np.array([0.25, 0.4995]),
+              "kind": np.array(["tensile", "shear"], dtype=object)}
+    cases.write_cracks(tmp_path / "c.csv", cracks)
+    back = cases.read_cracks(tmp_path / "c.csv")
+    assert np.allclose(back["x_m"], cracks["x_m"]) and np.allclose(back["y_m"], cracks["y_m"])
+    assert list(back["kind"]) == ["tensile", "shear"]
 
 
 def test_the_mechanism_pullout_keeps_table_1s_interface_and_adds_only_its_free_values():
