@@ -73,6 +73,14 @@ results/tunnel/ground_settling_probe/settle5000_$(SGP_NAME)_s1.json: $(STALE_GAT
 results/tunnel/ground_settling_probe.csv: results/tunnel/ground_settling_probe/settle5000_$(SGP_NAME)_s1.json
 	$(YADE) -n -j1 -x studies/tunnel/ground_settling_probe.py collect
 
+# Could a seed's ground be built once and shared? The quick preset's two cases, each on its
+# own ground and forked from one ground, compared number for number (a few minutes).
+.PHONY: tunnel-fork-ground-probe
+tunnel-fork-ground-probe: results/tunnel/fork_ground_probe_provenance.json
+results/tunnel/fork_ground_probe_provenance.json: $(STALE_GATE) studies/tunnel/fork_ground_probe.py \
+        data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/fork_ground_probe.py)
+
 # Why the ground is built per case: CPM's contact state before and after O.save / O.load
 # on the reduced ground (about 20 s).
 .PHONY: tunnel-save-reload-probe
