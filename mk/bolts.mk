@@ -1,5 +1,6 @@
 # The PIM interface studies and the coupling benchmark. Included by the main Makefile.
-.PHONY: interface interface-law interface-boundary shear-lag interface-ablation bench
+.PHONY: interface interface-law interface-boundary shear-lag interface-ablation bench \
+        interface-dilation-probe
 
 # Every interface result (issue 11, item 7): the law's own ratios, the boundary direct shear,
 # the shear-lag closed form and the ablation. Each runs only when its result is stale.
@@ -35,3 +36,10 @@ interface-ablation: results/interface/ablation_provenance.json
 results/interface/ablation_provenance.json: $(STALE_GATE) studies/bolts/ablation.py $(PKG_SOURCES) \
         $(PIM_MODULE) | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/ablation.py)
+
+# How far the interface's dilation goes in a sheared block, with and without its end
+# (two coarse direct-shear runs, a few minutes).
+interface-dilation-probe: results/interface/dilation_probe_provenance.json
+results/interface/dilation_probe_provenance.json: $(STALE_GATE) studies/bolts/dilation_probe.py $(PIM_MODULE) \
+        $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/bolts/dilation_probe.py)
