@@ -68,15 +68,25 @@ def main():
         {"dilation_angle_deg": DILATION_ANGLE_DEG, "slip_limits_m": list(SLIP_LIMITS_M),
          "mean_diameter_m": 0.375}, seed=1, wall_time_s=time.time() - started))
     for s_d, t in table.groupby("slip_limit_m", sort=False):
-        full = t[t.interface_contacts == t.interface_contacts.iloc[0]]
-        last = full[full.slip_m > 0].iloc[-1] if (full.slip_m > 0).any() else None
-        top = t.platen_rise_m.idxmax()
-        print(f"s_d {s_d} m: largest rise {1e3 * t.platen_rise_m[top]:.2f} mm at slip "
-              f"{t.slip_m[top]:.3f} m (tan psi opening there {1e3 * t.tan_psi_opening_m[top]:.2f} mm);"
-              + ("" if last is None else f" contacts all held to slip {last.slip_m:.3f} m, rise "
-                 f"{1e3 * last.platen_rise_m:.2f} mm against {1e3 * last.tan_psi_opening_m:.2f}; "
-                 f"fewest contacts {int(t.interface_contacts.min())} of "
-                 f"{int(t.interface_contacts.iloc[0])}"), flush=True)
+        print(f"s_d {s_d} m: {summary(t)}", flush=True)
+
+
+def summary(t: pd.DataFrame) -> str:
+    """The largest rise, where the first interface contact ended, and how far the rise
+    strayed from tan(psi) s before that (mm)."""
+    top = t.platen_rise_m.idxmax()
+    out = (f"largest rise {1e3 * t.platen_rise_m[top]:.2f} mm at slip {t.slip_m[top]:.3f} m "
+           f"(tan psi opening there {1e3 * t.tan_psi_opening_m[top]:.2f} mm)")
+    lost = t[(t.interface_contacts < t.interface_contacts.iloc[0]) & (t.slip_m > 0)]
+    held = t[(t.slip_m > 0) & (t.slip_m < (lost.slip_m.iloc[0] if len(lost) else np.inf))]
+    gap = (held.platen_rise_m - held.tan_psi_opening_m) * 1e3
+    out += f"; rise - tan psi opening {gap.min():.2f} to {gap.max():.2f} mm while every contact held"
+    if len(lost):
+        first = lost.iloc[0]
+        out += (f"; the first contact ended at slip {first.slip_m:.3f} m, opening "
+                f"{1e3 * first.tan_psi_opening_m:.2f} mm; fewest contacts "
+                f"{int(t.interface_contacts.min())} of {int(t.interface_contacts.iloc[0])}")
+    return out
 
 
 if __name__ == "__main__":
