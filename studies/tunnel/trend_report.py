@@ -16,7 +16,10 @@ change against the unsupported case with the same `readings.reference_key`: the 
 overburden, seed, release rate and lambda at installation (the release pauses there for
 the stage's equilibrium, and an unsupported row pauses at its own lambda_install:
 lambda_install.table has one at each; a case whose reference is not stored reads nan, its
-crown in release_trends.csv as measured). The bolt
+crown in release_trends.csv as measured), and on the same kind of ground: built in the
+case's process, or (before 2026-12-24) a saved ground reloaded without CPM's contact state
+(results/tunnel/README.md, top). The figures draw the built grounds' cases only; the
+reloaded ones stay in the CSV, labelled. The bolt
 model is each case's own record: rigid (the rerun's model) drawn filled, bonded (cases
 from before the twelfth session's rerun, `tools/stale.py` calls them stale) hollow. What
 one case can resolve: the basic case of seed 1 and its four bolt-mass variants (x1/4,
@@ -24,8 +27,8 @@ x0.99, x1.01, x4; bolt_mass.table), five runs that differ by nothing the crown s
 feel; their range at each lambda is drawn as a grey band.
 
 Run:  /usr/bin/python3 studies/tunnel/trend_report.py     (seconds; no YADE)
-Writes results/tunnel/release_trends_lambda0.6.png and _lambda0.9.png, release_trends.csv (study, case, value, seed,
-bolt_model, git_revision, crown_at_<lambda>_m, unsupported_crown_at_<lambda>_m,
+Writes results/tunnel/release_trends_lambda0.6.png, _lambda0.9.png and _lambda1.png,
+release_trends.csv (study, case, value, seed, bolt_model, ground (built or reloaded), git_revision, crown_at_<lambda>_m, unsupported_crown_at_<lambda>_m,
 crown_change_at_<lambda>: fraction, final_settled, wall_max_m) and
 release_trends_provenance.json; release_pause_effect.csv: each unsupported case of lambda_install.table against
 the one paused at 0.3 on the same ground (the place of the pause alone, same columns).
@@ -51,9 +54,10 @@ from yade_scripts.tunnel.readings import (bolt_model, reference_key, release_at,
 OUT = REPO / "results" / "tunnel"
 TABLES = REPO / "studies" / "tunnel"
 LAMBDAS = (0.6, 0.9, 1.0)
-FIGURE_LAMBDAS = (0.6, 0.9)
+FIGURE_LAMBDAS = (0.6, 0.9, 1.0)
 """0.6: before the rock around the crown fails, where one case resolves the crown to under
-1%; 0.9: after, to a few per cent (the grey band)."""
+1%; 0.9: after, to a few per cent (the grey band); 1: the release's end, where on the
+built grounds the bolts act most and the seeds differ most."""
 STUDIES = (("length", "length_m", "bolt length (m)"), ("number", "n_bolts", "number of bolts"),
            ("overburden", "overburden_m", "overburden (m)"),
            ("friction", "mu", "interface friction coefficient (-)"),
@@ -64,21 +68,30 @@ NOISE_TABLE = "bolt_mass"
 SEED_MARKERS = {1: "o", 2: "s", 3: "^"}
 
 
+def ground_kind(data: dict) -> str:
+    """'built' when the case built its ground in its own process (its ground record holds
+    the ground's key, ``tunnel.ground`` GROUND_VERSION 2), else 'reloaded' (a saved ground
+    reloaded without CPM's contact state: results/tunnel/README.md, top)."""
+    return "built" if "key" in (data.get("ground") or {}) else "reloaded"
+
+
 def unsupported_cases() -> dict:
-    """reference_key -> the stored unsupported case, over every table."""
+    """(ground kind, reference_key) -> the stored unsupported case, over every table: a
+    bolted case is compared only with an unsupported one on the same kind of ground."""
     refs = {}
     for table in sorted(TABLES.glob("*.table")):
         if table.stem == "grc_check":
             continue
         for r, data in stored_cases([r for r in study.read_table(table) if r["support"] == "none"]):
-            refs.setdefault(reference_key(r), data)
+            refs.setdefault((ground_kind(data), reference_key(r)), data)
     return refs
 
 
 def reading(name: str, r: dict, data: dict, ref: dict | None) -> dict:
     w = study.case_wall(data)
     rec = {"study": name, "case": data["name"], "seed": int(r["seed"]),
-           "bolt_model": bolt_model(data), "git_revision": str(data.get("git_revision"))[:7],
+           "bolt_model": bolt_model(data), "ground": ground_kind(data),
+           "git_revision": str(data.get("git_revision"))[:7],
            "final_settled": w["settled"], "wall_max_m": w["max_wall_inward_m"]}
     for lam in LAMBDAS:
         crown = release_at(data, lam)["crown_inward_m"]
@@ -96,7 +109,7 @@ def readings() -> pd.DataFrame:
         for r, data in stored_cases(study.read_table(TABLES / f"{name}.table")):
             if r["support"] != "bolts":
                 continue
-            rec = reading(name, r, data, refs.get(reference_key(r)))
+            rec = reading(name, r, data, refs.get((ground_kind(data), reference_key(r))))
             rec["value"] = float(r[column])
             records.append(rec)
     return pd.DataFrame(records)
@@ -108,7 +121,7 @@ def pause_effects(refs: dict) -> pd.DataFrame:
     records = []
     rows = [r for r in study.read_table(TABLES / "lambda_install.table") if r["support"] == "none"]
     for r, data in stored_cases(rows):
-        base = refs.get(reference_key(dict(r, lambda_install=LAMBDA_INSTALL)))
+        base = refs.get((ground_kind(data), reference_key(dict(r, lambda_install=LAMBDA_INSTALL))))
         if base is None or base["name"] == data["name"]:
             continue
         rec = reading("pause", r, data, base)
@@ -118,6 +131,8 @@ def pause_effects(refs: dict) -> pd.DataFrame:
 
 
 def draw(t: pd.DataFrame, lam: float):
+    """The built grounds' cases only (those on reloaded grounds stay in the CSV)."""
+    t = t[t.ground == "built"]
     col = f"crown_change_at_{lam:g}"
     noise = t[(t.study == NOISE_TABLE) & (t.seed == 1) & (t.bolt_model == "rigid")][col] * 100
     fig, axes = plt.subplots(2, 4, figsize=(18, 8.5))
@@ -141,13 +156,19 @@ def draw(t: pd.DataFrame, lam: float):
         ax.legend(fontsize=7)
     info = axes.flat[-1]
     info.axis("off")
-    info.text(0.0, 0.95, "Filled: rigid bolt (the rerun's model).\n"
-              "Hollow: bonded bolt (before the rerun; stale).\n"
-              "Line: seed 1, rigid.\n"
-              "Grey band: the basic case of seed 1 and its\n"
-              "four bolt-mass variants (x1/4, x0.99, x1.01, x4),\n"
-              f"range at lambda {lam:g}: what one case can resolve\n"
-              f"({noise.min():+.1f} to {noise.max():+.1f}%; n = {len(noise)}).\n\n"
+    band = (f"Grey band: the basic case of seed 1 and its\n"
+            "bolt-mass variants (x1/4, x0.99, x1.01, x4),\n"
+            f"range at lambda {lam:g}: what one case can resolve\n"
+            f"({noise.min():+.1f} to {noise.max():+.1f}%; n = {len(noise)}).\n\n"
+            if len(noise) > 1 else
+            "No grey band: the bolt-mass variants (what one\n"
+            "case can resolve) have not run on built grounds.\n\n")
+    info.text(0.0, 0.95, "Cases on built grounds only (each built in its\n"
+              "case's process; release_trends.csv keeps the\n"
+              "reloaded grounds' cases, labelled).\n"
+              "Filled: rigid bolt (the rerun's model).\n"
+              "Hollow: bonded bolt.\n"
+              "Line: seed 1, rigid.\n" + band +
               "Against the unsupported case of the same\n"
               "overburden, seed, release rate and lambda\n"
               "at installation (the release pauses there,\n"
