@@ -390,14 +390,21 @@ def tunnel_trends() -> str:
     t = pd.read_csv(REPO / "results/tunnel/release_trends.csv")
     t = t[t.bolt_model == "rigid"]
     lams = (0.6, 0.9, 1.0)
-    noise = t[(t.study == "bolt_mass") & (t.seed == 1)]
-    lines = [f"Resolution: the basic case of seed 1 and its {len(noise) - 1} bolt-mass variants "
-             "at lambda 0.6 / 0.9 / 1 span "
-             + " / ".join(f"{100 * noise[f'crown_change_at_{x:g}'].min():+.1f} to "
-                          f"{100 * noise[f'crown_change_at_{x:g}'].max():+.1f}%" for x in lams)
-             + " against the unsupported case.", "",
-             "| study | value | seed | crown at 0.6 | at 0.9 | at 1 (vs unsupported) | final state | wall max (m) | revision |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    noise = t[(t.study == "bolt_mass") & (t.seed == 1)].dropna(subset=["crown_change_at_0.6"])
+    if len(noise) > 1:
+        resolution = (f"Resolution: the basic case of seed 1 and its {len(noise) - 1} bolt-mass "
+                      "variants at lambda 0.6 / 0.9 / 1 span "
+                      + " / ".join(f"{100 * noise[f'crown_change_at_{x:g}'].min():+.1f} to "
+                                   f"{100 * noise[f'crown_change_at_{x:g}'].max():+.1f}%"
+                                   for x in lams)
+                      + " against the unsupported case.")
+    else:
+        resolution = ("Resolution: not measured on a built ground yet (the bolt-mass variants "
+                      "of the basic case, what one case resolves, ran on reloaded grounds, and "
+                      "their reloaded reference is no longer stored).")
+    lines = [resolution, "",
+             "| study | value | seed | ground | crown at 0.6 | at 0.9 | at 1 (vs unsupported) | final state | wall max (m) | revision |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     rows = t[t.study != "bolt_mass"].sort_values(["study", "value", "seed"])
     shared = rows.case.value_counts()
     shared = set(shared[shared > 1].index)  # the basic case, in every study's table
@@ -409,12 +416,13 @@ def tunnel_trends() -> str:
         changes = [_pct(r[f"crown_change_at_{x:g}"]) if pd.notna(r[f"crown_change_at_{x:g}"])
                    else "no reference" for x in lams]
         value = "-" if r["study"].startswith("basic") else f"{r['value']:g}"
-        lines.append(f"| {r['study']} | {value} | {r['seed']} | " + " | ".join(changes)
+        lines.append(f"| {r['study']} | {value} | {r['seed']} | {r.get('ground', '-')} | "
+                     + " | ".join(changes)
                      + f" | {'settled' if r['final_settled'] else 'moving'} | "
                      f"{r['wall_max_m']:.2f} | {r['git_revision']} |")
     if rows[[f"crown_change_at_{x:g}" for x in lams]].isna().any(axis=None):
-        lines.append("\nno reference: the unsupported case of the same ground, release and "
-                     "pause (readings.reference_key) is not stored.")
+        lines.append("\nno reference: the unsupported case of the same kind of ground (built "
+                     "or reloaded), release and pause (readings.reference_key) is not stored.")
     return "\n".join(lines)
 
 
