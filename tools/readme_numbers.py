@@ -511,6 +511,8 @@ def tunnel_means() -> str:
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for study, value, who, d, r in checks:
         ref = refs.get((r.support, r.seed, bolt_model(d) or "-"))
+        if ref is not None and ("key" in ref["ground"]) != ("key" in d["ground"]):
+            ref = None  # a built ground against a reloaded one (trend_report.ground_kind)
         crowns = [_release_at(d, x)["crown_inward_m"] for x in lams]
         mean, wall = _release_at(d, 1.0)["mean_inward_m"], case_wall(d)["max_wall_inward_m"]
         if ref is None:
@@ -528,7 +530,8 @@ def tunnel_means() -> str:
                                "seed and bolt model (rigid and unsupported: the support "
                                "table's, released at 12 s per unit lambda with mass factor 1; "
                                "bonded: the bolt_stiffness table's default cap at mass factor "
-                               "1); - where that case is not stored.")
+                               "1); - where that case is not stored, or is on the other "
+                               "kind of ground (built in the case's process or reloaded).")
 
 
 def tunnel_cost() -> str:
@@ -1234,17 +1237,34 @@ def step_ground_probe() -> str:
     """The basic case (seed 1) at each time step on each ground
     (results/tunnel/step_ground_probe.csv): crown and perimeter mean along the release
     against the study's case (step and ground at 0.5)."""
+    import json
     t = pd.read_csv(REPO / "results" / "tunnel" / "step_ground_probe.csv")
+
+    def ground_kind(case: str) -> str:
+        # As trend_report.ground_kind: a built ground's record holds its key.
+        for d in ("step_ground_probe", "cases"):
+            f = REPO / "results" / "tunnel" / d / f"{case}.json"
+            if f.exists():
+                return "built" if "key" in json.loads(f.read_text())["ground"] else "reloaded"
+        return "?"
+    kinds = {c: ground_kind(c) for c in t.case}
+    reference = kinds.get(t[(t.step_safety == 0.5) & (t.ground_safety == 0.5)].case.iloc[0])
     rows = []
     for _, r in t.sort_values(["ground_safety", "step_safety"], ascending=False).iterrows():
-        cells = [f"{1e3 * r[f'crown_inward_at_{lam}_m']:.0f} ({_pct(r[f'crown_inward_change_at_{lam}'])})"
+        comparable = kinds[r["case"]] == reference
+        cells = [f"{1e3 * r[f'crown_inward_at_{lam}_m']:.0f} "
+                 + (f"({_pct(r[f'crown_inward_change_at_{lam}'])})" if comparable else "(-)")
                  for lam in ("0.6", "0.9", "1")]
-        rows.append(f"{r['step_safety']:g} | {r['ground_safety']:g} | {1e3 * r['dt_s']:.3f} | "
-                    + " | ".join(cells) + f" | {_pct(r['mean_inward_change_at_0.6'])} | "
+        means = [_pct(r[f"mean_inward_change_at_{lam}"]) if comparable else "-"
+                 for lam in ("0.6", "1")]
+        rows.append(f"{r['step_safety']:g} | {r['ground_safety']:g} | {kinds[r['case']]} | "
+                    f"{1e3 * r['dt_s']:.3f} | " + " | ".join(cells) + f" | {' / '.join(means)} | "
                     f"{r['wall_s']:.0f} | {r['git_revision']} |")
-    return _table("step (of the stable step) | ground built at | dt (ms) | crown at lambda "
-                  "0.6 (mm, vs 0.5 / 0.5) | at 0.9 | at 1 | perimeter mean at 0.6 | "
-                  "wall time (s) | revision", [x.rstrip(" |") for x in rows])
+    note = (f"\n\n(-): a {'reloaded' if reference == 'built' else 'built'} ground against the "
+            f"{reference} reference: not comparable." if len(set(kinds.values())) > 1 else "")
+    return _table("step (of the stable step) | ground built at | ground | dt (ms) | crown at "
+                  "lambda 0.6 (mm, vs 0.5 / 0.5) | at 0.9 | at 1 | perimeter mean at 0.6 / 1 | "
+                  "wall time (s) | revision", [x.rstrip(" |") for x in rows]) + note
 
 
 def tunnel_rerun() -> str:
