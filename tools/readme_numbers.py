@@ -382,6 +382,12 @@ def tunnel_effects() -> str:
     return "\n".join(lines)
 
 
+def _ground_kind(data: dict) -> str:
+    """'built' when a stored case built its ground in its own process (its ground record
+    holds the ground's key), else 'reloaded': the rule of trend_report.ground_kind."""
+    return "built" if "key" in (data.get("ground") or {}) else "reloaded"
+
+
 def tunnel_trends() -> str:
     """Each parametric study along the release with the rigid bolt (release_trends.csv,
     studies/tunnel/trend_report.py): the crown's change against the same ground's
@@ -511,8 +517,8 @@ def tunnel_means() -> str:
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for study, value, who, d, r in checks:
         ref = refs.get((r.support, r.seed, bolt_model(d) or "-"))
-        if ref is not None and ("key" in ref["ground"]) != ("key" in d["ground"]):
-            ref = None  # a built ground against a reloaded one (trend_report.ground_kind)
+        if ref is not None and _ground_kind(ref) != _ground_kind(d):
+            ref = None  # a built ground against a reloaded one
         crowns = [_release_at(d, x)["crown_inward_m"] for x in lams]
         mean, wall = _release_at(d, 1.0)["mean_inward_m"], case_wall(d)["max_wall_inward_m"]
         if ref is None:
@@ -1099,14 +1105,14 @@ def tunnel_built_ground() -> str:
         for rev in revs:
             d = json.loads(subprocess.run(["git", "show", f"{rev}:{path}"], cwd=REPO,
                                           capture_output=True, text=True, check=True).stdout)
-            if "key" not in d["ground"]:
+            if _ground_kind(d) == "reloaded":
                 return d
         return None
     rows = []
     for seed in (1, 2, 3):
         names = (f"bolts7_L8_ob86_mu0.83_kn2e08_ks9e07_lam0.3_s{seed}", f"none_ob86_lam0.3_s{seed}")
         built = [load_result(n) for n in names]
-        if any(d is None or "key" not in d["ground"] for d in built):
+        if any(d is None or _ground_kind(d) != "built" for d in built):
             continue
         for tag, (b, u) in (("reloaded", [reloaded(n) for n in names]), ("built", built)):
             if b is None or u is None:
@@ -1135,7 +1141,7 @@ def _built_bolted_cases() -> list:
         if t.name == "grc_check.table":
             continue
         rows += [dict(r, table=t.stem) for r in study.read_table(t)]
-    cases = [(r, d) for r, d in readings.stored_cases(rows) if "key" in d["ground"]]
+    cases = [(r, d) for r, d in readings.stored_cases(rows) if _ground_kind(d) == "built"]
     refs = {readings.reference_key(r): d for r, d in cases if r["support"] == "none"}
     out = []
     for r, d in sorted(cases, key=lambda c: (c[0]["table"] != "support", c[0]["table"],
@@ -1241,11 +1247,10 @@ def step_ground_probe() -> str:
     t = pd.read_csv(REPO / "results" / "tunnel" / "step_ground_probe.csv")
 
     def ground_kind(case: str) -> str:
-        # As trend_report.ground_kind: a built ground's record holds its key.
         for d in ("step_ground_probe", "cases"):
             f = REPO / "results" / "tunnel" / d / f"{case}.json"
             if f.exists():
-                return "built" if "key" in json.loads(f.read_text())["ground"] else "reloaded"
+                return _ground_kind(json.loads(f.read_text()))
         return "?"
     kinds = {c: ground_kind(c) for c in t.case}
     reference = kinds.get(t[(t.step_safety == 0.5) & (t.ground_safety == 0.5)].case.iloc[0])
