@@ -20,9 +20,10 @@ wall time and how many cases shared it; the case's wall time is its own, after t
 Run: yade-double -n -j1 -x studies/tunnel/shared_ground.py [--jobs 2] [--rerun] STUDY...
      (STUDY: a table's name, e.g. friction, or a table's path; --jobs: processes at once,
      the build counting as one: the machine's cores)
-     ... shared_ground.py --check-into DIR STUDY...: run the named cases, up to date or not,
-     into DIR instead of results/tunnel/cases, and compare each with the stored case of the
-     same name (a reproduction check; DIR is scratch).
+     ... shared_ground.py --check-into DIR STUDY...: also run the named cases that are
+     stored and up to date, into DIR (scratch), and compare each with the stored case of
+     the same name, number for number (a reproduction check, on the grounds the stale
+     cases share).
 Writes results/tunnel/cases/<case>.json and raw/<case>.npz (study.save_result, write then
 rename), children's logs in results/tunnel/raw/logs/; `tunnel.py collect` makes the
 summary and figures as after a yade-batch run.
@@ -118,32 +119,35 @@ def main(argv):
     if not names:
         raise SystemExit(__doc__)
     rows = table_rows(names)
-    if check_into is None and not rerun:
-        todo = [r for r in rows if stale_reason(study.CASES_DIR / f"{study.case_name(r)}.json")]
-    else:
-        todo = rows
-    print(f"{len(todo)} of {len(rows)} case(s) to run", flush=True)
+    stale = [rerun or stale_reason(study.CASES_DIR / f"{study.case_name(r)}.json") is not None
+             for r in rows]
+    todo = [r for r, s in zip(rows, stale) if s]
+    checks = [r for r, s in zip(rows, stale) if not s] if check_into is not None else []
+    print(f"{len(todo)} of {len(rows)} case(s) to run, {len(checks)} to reproduce", flush=True)
     LOG_DIR.mkdir(parents=True, exist_ok=True)
     if check_into is not None:
         (check_into / "raw").mkdir(parents=True, exist_ok=True)
+    # An item: (row, where its case is written: None for results/tunnel/cases).
+    items = [(r, None) for r in todo] + [(r, check_into) for r in checks]
     groups = fork_pool.group_items(
-        todo, key=lambda r: ground_stage.ground_key(study.case_from_row(r)))
+        items, key=lambda it: ground_stage.ground_key(study.case_from_row(it[0])))
     builds = {}
 
-    def build(key, items):
+    def build(key, members):
         t0 = time.time()
-        built = build_ground(key, items)
+        built = build_ground(key, [row for row, _ in members])
         builds[key] = time.time() - t0
         return built
 
-    def run(row, built):
-        run_forked(row, built, directory=check_into, build_wall_s=builds[built.record["key"]])
+    def run(item, built):
+        row, directory = item
+        run_forked(row, built, directory=directory, build_wall_s=builds[built.record["key"]])
 
-    report = fork_pool.run_pool(groups, build, run, jobs=jobs, label=study.case_name,
-                                log_dir=LOG_DIR)
-    if check_into is not None:
-        for name, same, differs in compare_with_stored(check_into, todo):
-            print(f"{name}: {'identical to the stored case' if same else 'DIFFERS in ' + differs}")
+    report = fork_pool.run_pool(groups, build, run, jobs=jobs,
+                                label=lambda it: study.case_name(it[0]), log_dir=LOG_DIR)
+    for name, same, differs in compare_with_stored(check_into, checks) if checks else []:
+        print(f"{name}: {'identical to the stored case' if same else 'DIFFERS in ' + differs}",
+              flush=True)
     if report.failed:
         raise SystemExit(f"{len(report.failed)} case(s) failed: "
                          + ", ".join(f"{o.label} (log {o.log})" for o in report.failed))
