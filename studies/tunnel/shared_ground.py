@@ -127,8 +127,9 @@ def main(argv):
     LOG_DIR.mkdir(parents=True, exist_ok=True)
     if check_into is not None:
         (check_into / "raw").mkdir(parents=True, exist_ok=True)
-    # An item: (row, where its case is written: None for results/tunnel/cases).
-    items = [(r, None) for r in todo] + [(r, check_into) for r in checks]
+    # An item: (row, where its case is written: None for results/tunnel/cases). The
+    # reproductions first, so that a forked case that differs shows before the rest.
+    items = [(r, check_into) for r in checks] + [(r, None) for r in todo]
     groups = fork_pool.group_items(
         items, key=lambda it: ground_stage.ground_key(study.case_from_row(it[0])))
     builds = {}
