@@ -1,6 +1,10 @@
 # The tunnel study (yade_scripts/tunnel, studies/tunnel). Included by the main Makefile.
-# Each table row is one yade-batch job; a case stored and up to date is skipped by the
-# study itself (tools/stale.py's rule), so an interrupted `make tunnel` resumes.
+# Every table row is one case; a case stored and up to date is skipped (tools/stale.py's
+# rule), so an interrupted `make tunnel` resumes. The cases run through
+# studies/tunnel/shared_ground.py: each packing seed's ground is built once and every case
+# of that seed is forked from it, two processes at a time (the build counting as one).
+# One table alone also runs as a yade-batch job per row:
+#   yade-batch -j2 --job-threads=1 studies/tunnel/<study>.table studies/tunnel/tunnel.py
 TUNNEL_TABLES := $(wildcard studies/tunnel/*.table)
 # In this order: the key cases first, the 1 m resolution case (44,000 particles) last.
 TUNNEL_STUDIES := support shallow length number overburden friction normal_stiffness shear_stiffness \
@@ -10,13 +14,10 @@ TUNNEL_STUDIES := support shallow length number overburden friction normal_stiff
 
 tunnel: results/tunnel/summary.csv results/tunnel/grc_check.csv
 
-results/tunnel/summary.csv: studies/tunnel/tunnel.py $(TUNNEL_TABLES) data/materials/tunnel_rock.json \
+results/tunnel/summary.csv: studies/tunnel/tunnel.py studies/tunnel/shared_ground.py $(TUNNEL_TABLES) data/materials/tunnel_rock.json \
                             $(PKG_SOURCES) | engines
 	@mkdir -p results/tunnel/raw
-	$(YADE) -n -j1 -x studies/tunnel/tunnel.py ground 1 2 3
-	@for s in $(TUNNEL_STUDIES); do \
-	    yade-batch -j2 --job-threads=1 --log "results/tunnel/raw/batch.$$s.@.log" \
-	        studies/tunnel/$$s.table studies/tunnel/tunnel.py || exit 1; done
+	$(YADE) -n -j1 -x studies/tunnel/shared_ground.py --jobs 2 $(TUNNEL_STUDIES)
 	$(YADE) -n -j1 -x studies/tunnel/tunnel.py collect
 	$(PY) studies/tunnel/wall_report.py
 	$(PY) studies/tunnel/release_report.py
