@@ -541,15 +541,49 @@ def tunnel_means() -> str:
 
 
 def tunnel_cost() -> str:
-    """Wall time per case (each case once, whatever the studies that share it)."""
+    """Wall time per case (each case once, whatever the studies that share it), split into
+    its ground (stage 1) and the rest. A case either built its own ground, reloaded a saved
+    one (before 2026-12-24), or was forked from a ground built once for several cases
+    (studies/tunnel/shared_ground.py: its own wall time is after the ground, the build is
+    shared)."""
     s = pd.read_csv(REPO / "results/tunnel/summary.csv").drop_duplicates("case")
-    ms = 1e3 * s.wall_s / s.steps
-    rows = [("cases", f"{len(s)}"),
-            ("wall time per case, median (min)", f"{s.wall_s.median() / 60:.1f}"),
-            ("wall time per case, range (min)", f"{s.wall_s.min() / 60:.1f} - {s.wall_s.max() / 60:.1f}"),
-            ("steps per case after the ground, median", f"{s.steps.median():.0f}"),
-            ("ms per step, median (range)", f"{ms.median():.1f} ({ms.min():.1f} - {ms.max():.1f})"),
-            ("sum of the cases' wall times (h)", f"{s.wall_s.sum() / 3600:.2f}")]
+    per = []
+    for name in s.case:
+        st = _case(name)["stages"]
+        g, total = st["ground"], st["total"]
+        ran_ground = not g.get("loaded") and not g.get("shared")
+        kind = "shared" if g.get("shared") else ("loaded" if g.get("loaded") else "own")
+        steps_after = total["steps"] - (g["steps"] if not g.get("loaded") else 0)
+        per.append({"kind": kind, "wall_s": total["wall_s"],
+                    "ground_s": g["wall_s"] if ran_ground else 0.0,
+                    "after_s": total["wall_s"] - (g["wall_s"] if ran_ground else 0.0),
+                    "steps_after": steps_after,
+                    "build": (round(g["shared_build_wall_s"], 3), g["shared_by_cases"])
+                    if kind == "shared" else None})
+    t = pd.DataFrame(per)
+    ms = 1e3 * t.after_s / t.steps_after
+    rows = [("cases", f"{len(t)}"),
+            ("wall time per case, median (min)", f"{t.wall_s.median() / 60:.1f}"),
+            ("wall time per case, range (min)", f"{t.wall_s.min() / 60:.1f} - {t.wall_s.max() / 60:.1f}"),
+            ("steps per case after the ground, median", f"{t.steps_after.median():.0f}"),
+            ("ms per step after the ground, median (range)",
+             f"{ms.median():.1f} ({ms.min():.1f} - {ms.max():.1f})"),
+            ("sum of the cases' wall times (h)", f"{t.wall_s.sum() / 3600:.2f}")]
+    for kind, what in (("own", "built their own ground"), ("loaded", "reloaded a saved ground"),
+                       ("shared", "forked from a shared ground")):
+        k = t[t.kind == kind]
+        if len(k):
+            rows.append((f"cases that {what}: count, median wall time after the ground (min)"
+                         + (", median ground (min)" if kind == "own" else ""),
+                         f"{len(k)}, {k.after_s.median() / 60:.1f}"
+                         + (f", {k.ground_s.median() / 60:.1f}" if kind == "own" else "")))
+    builds = sorted({b for b in t.build if b is not None})
+    if builds:
+        rows.append(("shared grounds: wall time of each build (min), cases sharing it",
+                     "; ".join(f"{w / 60:.1f}, {n}" for w, n in builds)))
+        rows.append(("shared build per forked case, range (min)",
+                     f"{min(w / n for w, n in builds) / 60:.2f} - "
+                     f"{max(w / n for w, n in builds) / 60:.2f}"))
     return "\n".join(["| | |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows])
 
 
