@@ -383,8 +383,9 @@ def tunnel_effects() -> str:
 
 
 def _ground_kind(data: dict) -> str:
-    """'built' when a stored case built its ground in its own process (its ground record
-    holds the ground's key), else 'reloaded': the rule of trend_report.ground_kind."""
+    """'built' when a stored case's ground was built in memory for its run (in its own
+    process, or in the parent it was forked from; its ground record holds the ground's
+    key), else 'reloaded': the rule of trend_report.ground_kind."""
     return "built" if "key" in (data.get("ground") or {}) else "reloaded"
 
 

@@ -69,9 +69,11 @@ SEED_MARKERS = {1: "o", 2: "s", 3: "^"}
 
 
 def ground_kind(data: dict) -> str:
-    """'built' when the case built its ground in its own process (its ground record holds
-    the ground's key, ``tunnel.ground`` GROUND_VERSION 2), else 'reloaded' (a saved ground
-    reloaded without CPM's contact state: results/tunnel/README.md, top)."""
+    """'built' when the case's ground was built in memory for its run, in its own process
+    or in the parent it was forked from (studies/tunnel/shared_ground.py; the same ground,
+    number for number); its ground record then holds the ground's key (``tunnel.ground``
+    GROUND_VERSION 2). Else 'reloaded' (a saved ground reloaded without CPM's contact
+    state: results/tunnel/README.md, top)."""
     return "built" if "key" in (data.get("ground") or {}) else "reloaded"
 
 
