@@ -15,8 +15,10 @@ Method.
   2600 kg/m^3. Base fixed, sides on rollers, surface free.
   Stage 1, geostatic: gravity ramped on, cycled until the unbalanced-force ratio is below
   1e-3 and the vertical stress at mid-depth (from the contact forces) is within 5% of
-  rho g h; K0 = sigma_h / sigma_v is measured, not imposed. One state per packing seed,
-  saved and reused by every case.
+  rho g h; K0 = sigma_h / sigma_v is measured, not imposed. One state per packing seed:
+  a case run alone builds it (deterministic, so the same for every case of the seed);
+  `make tunnel` builds it once per seed and forks every case of that seed from it
+  (studies/tunnel/shared_ground.py).
   Stage 2, excavation: the 20 m circle, crown at the overburden below the settled surface;
   the particles inside removed and their loads on the perimeter particles replaced by
   forces released as (1 - lambda) while lambda goes from 0 at 12 s per unit, to
@@ -54,7 +56,9 @@ Studies (one yade-batch table each, studies/tunnel/<study>.table): support (none
   run at seeds 1-3; the lambda_install study has an unsupported case paused at each
   lambda_install, the reference of the bolts installed there.
 
-Run a table:   yade-batch -j2 studies/tunnel/length.table studies/tunnel/tunnel.py
+Run the tables: yade-double -n -j1 -x studies/tunnel/shared_ground.py length number ...
+               (each seed's ground once, its cases forked from it; what `make tunnel` does)
+one table:     yade-batch -j2 studies/tunnel/length.table studies/tunnel/tunnel.py
 its cases in turn: yade-double -n -j1 -x studies/tunnel/tunnel.py run length [--vtk] [--rerun]
 the ground of seeds (stage 1, before a batch): ... tunnel.py ground 1 2 3
 collect:       yade-double -n -j1 -x studies/tunnel/tunnel.py collect

@@ -1,7 +1,8 @@
 """One tunnel case, stage by stage (the method of studies/tunnel/tunnel.py):
 
-  1. the ground at rest (``ground``: geostatic under gravity, or hydrostatic), loaded from
-     its saved state when there is one;
+  1. the ground at rest (``ground``: geostatic under gravity, or hydrostatic), built here
+     (or inherited from the process this one was forked from: studies/tunnel/
+     shared_ground.py);
   2. the excavation (``excavation``) and the release from lambda = 0 to lambda_install,
      then cycling to the stage criterion (also without bolts, so that a supported and an
      unsupported case follow the same path);
