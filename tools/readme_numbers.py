@@ -580,7 +580,7 @@ def tunnel_cost() -> str:
                          + (f", {k.ground_s.median() / 60:.1f}" if kind == "own" else "")))
     builds = sorted({b for b in t.build if b is not None})
     if builds:
-        rows.append(("shared grounds: wall time of each build (min), cases sharing it",
+        rows.append(("shared grounds: wall time of each build (min), cases it was built for (an interrupted run forks fewer)",
                      "; ".join(f"{w / 60:.1f}, {n}" for w, n in builds)))
         rows.append(("shared build per forked case, range (min)",
                      f"{min(w / n for w, n in builds) / 60:.2f} - "
