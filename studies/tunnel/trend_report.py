@@ -165,9 +165,10 @@ def draw(t: pd.DataFrame, lam: float):
             if len(noise) > 1 else
             "No grey band: the bolt-mass variants (what one\n"
             "case can resolve) have not run on built grounds.\n\n")
-    info.text(0.0, 0.95, "Cases on built grounds only (each built in its\n"
-              "case's process; release_trends.csv keeps the\n"
-              "reloaded grounds' cases, labelled).\n"
+    info.text(0.0, 0.95, "Cases on built grounds only (built in memory\n"
+              "for the case, or once per seed and forked;\n"
+              "release_trends.csv keeps the reloaded\n"
+              "grounds' cases, labelled).\n"
               "Filled: rigid bolt (the rerun's model).\n"
               "Hollow: bonded bolt.\n"
               "Line: seed 1, rigid.\n" + band +
