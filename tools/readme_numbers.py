@@ -383,10 +383,19 @@ def tunnel_effects() -> str:
 
 
 def _ground_kind(data: dict) -> str:
-    """'built' when a stored case's ground was built in memory for its run (in its own
-    process, or in the parent it was forked from; its ground record holds the ground's
-    key), else 'reloaded': the rule of trend_report.ground_kind."""
-    return "built" if "key" in (data.get("ground") or {}) else "reloaded"
+    """'built' or 'reloaded': studies/tunnel/trend_report.ground_kind, the one place of
+    the rule (a study script, so loaded from its file)."""
+    import importlib.util
+    global _TREND_REPORT
+    if _TREND_REPORT is None:
+        spec = importlib.util.spec_from_file_location(
+            "trend_report", REPO / "studies" / "tunnel" / "trend_report.py")
+        _TREND_REPORT = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(_TREND_REPORT)
+    return _TREND_REPORT.ground_kind(data)
+
+
+_TREND_REPORT = None
 
 
 def tunnel_trends() -> str:
@@ -552,13 +561,12 @@ def tunnel_cost() -> str:
     for name in s.case:
         st = _case(name)["stages"]
         g, total = st["ground"], st["total"]
-        ran_ground = not g.get("loaded") and not g.get("shared")
         kind = "shared" if g.get("shared") else ("loaded" if g.get("loaded") else "own")
-        steps_after = total["steps"] - (g["steps"] if not g.get("loaded") else 0)
-        per.append({"kind": kind, "wall_s": total["wall_s"],
-                    "ground_s": g["wall_s"] if ran_ground else 0.0,
-                    "after_s": total["wall_s"] - (g["wall_s"] if ran_ground else 0.0),
-                    "steps_after": steps_after,
+        ground_s = g["wall_s"] if kind == "own" else 0.0      # the wall time this case built
+        per.append({"kind": kind, "wall_s": total["wall_s"], "ground_s": ground_s,
+                    "after_s": total["wall_s"] - ground_s,
+                    # a loaded ground's steps are not in the total; a built one's are
+                    "steps_after": total["steps"] - (0 if kind == "loaded" else g["steps"]),
                     "build": (round(g["shared_build_wall_s"], 3), g["shared_by_cases"])
                     if kind == "shared" else None})
     t = pd.DataFrame(per)

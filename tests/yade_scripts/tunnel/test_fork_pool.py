@@ -95,6 +95,8 @@ def test_a_failing_case_is_reported_and_the_rest_go_on(tmp_path):
 
 
 def test_jobs_below_one_is_refused_before_anything_runs(tmp_path):
+    calls = []
     with pytest.raises(ValueError, match="jobs"):
-        run_pool([("s1", ["a"])], lambda k, m: None, lambda i, b: None, jobs=0)
-    assert os.listdir(tmp_path) == []
+        run_pool([("s1", ["a"])], lambda k, m: calls.append("build"),
+                 lambda i, b: calls.append("run"), jobs=0, log_dir=tmp_path)
+    assert calls == [] and os.listdir(tmp_path) == []
