@@ -596,6 +596,51 @@ def tunnel_cost() -> str:
     return "\n".join(["| | |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows])
 
 
+def tunnel_shared_runs() -> str:
+    """Each run of studies/tunnel/shared_ground.py, read back from the cases it stored (no
+    log needed): a case's date_utc is when it was saved, its wall_time_s is its own (after
+    the ground) and stages.ground.shared_build_wall_s its ground's build. A run starts
+    when its first ground's build starts and ends with its last case; cases of one
+    revision belong to one run unless a case starts after every earlier one had ended.
+    Only stored cases count: a reproduction written to scratch (--check-into) and a case
+    that failed are not in the span's case count, though they took part of its time."""
+    import datetime as dt
+    per = []
+    for path in (REPO / "results/tunnel/cases").glob("*.json"):
+        d = _case(path.stem)
+        g = d.get("stages", {}).get("ground", {})
+        if not g.get("shared"):
+            continue
+        end = dt.datetime.strptime(d["date_utc"], "%Y-%m-%dT%H:%M:%SZ").timestamp()
+        per.append({"revision": d["git_revision"][:7], "end": end, "wall": d["wall_time_s"],
+                    "start": end - d["wall_time_s"],
+                    "ground": (d["seed"], round(g["shared_build_wall_s"], 3)),
+                    "build": g["shared_build_wall_s"]})
+    if not per:
+        return "(no case forked from a shared ground yet)"
+    runs = []
+    for c in sorted(per, key=lambda c: (c["revision"], c["start"])):
+        r = runs[-1] if runs else None
+        if r is None or r[0]["revision"] != c["revision"] or \
+                c["start"] - c["build"] > max(x["end"] for x in r):
+            runs.append([c])
+        else:
+            r.append(c)
+    lines = ["| revision | run started (UTC) | stored cases | grounds (seed: build s) | case wall (s), median (range) | span (min) | cores busy on average | wall per stored case (min) |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in sorted(runs, key=lambda r: min(c["start"] - c["build"] for c in r)):
+        start = min(c["start"] - c["build"] for c in r)
+        span = max(c["end"] for c in r) - start
+        grounds = sorted({c["ground"] for c in r})
+        walls = pd.Series([c["wall"] for c in r])
+        busy = (walls.sum() + sum(b for _, b in grounds)) / span
+        lines.append(f"| {r[0]['revision']} | {dt.datetime.utcfromtimestamp(start):%Y-%m-%d %H:%M} | "
+                     f"{len(r)} | {', '.join(f'{s}: {b:.0f}' for s, b in grounds)} | "
+                     f"{walls.median():.0f} ({walls.min():.0f} - {walls.max():.0f}) | "
+                     f"{span / 60:.0f} | {busy:.2f} | {span / 60 / len(r):.1f} |")
+    return "\n".join(lines)
+
+
 def tunnel_grounds() -> str:
     s = pd.read_csv(REPO / "results/tunnel/summary.csv").drop_duplicates("seed")
     lines = ["| seed | rock particles after the excavation | K0 = sigma_h / sigma_v at mid-depth |", "|---|---|---|"]
@@ -1385,6 +1430,7 @@ def result_status() -> str:
 
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
+          "tunnel_shared_runs": tunnel_shared_runs,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
           "tunnel_trends": tunnel_trends,
