@@ -15,6 +15,9 @@ BUILD    := build/engines
 export PYTHONPATH := $(CURDIR):$(YADE_PY)
 export MPLBACKEND := Agg
 export OMP_NUM_THREADS ?= 1
+# pytest processes (pytest-xdist), each test file whole in one of them (its module-scoped
+# scenes built once): the machine's cores. Every test scene runs on one thread.
+TEST_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 PIM_SOURCES := $(wildcard engines/include/pim/*.hpp engines/src/*.cpp engines/tests/*.cpp) \
                engines/CMakeLists.txt
@@ -96,7 +99,7 @@ test-cpp: engines
 	ctest --test-dir $(BUILD) --output-on-failure
 
 test-py: engines
-	$(PY) -m pytest -q --durations=15 tests
+	$(PY) -m pytest -q -n $(TEST_JOBS) --dist loadfile --durations=15 tests
 
 test: test-cpp test-py
 

@@ -2,7 +2,7 @@
 # Install the Debian packages this project needs, only those missing (idempotent).
 set -euo pipefail
 packages=(yade python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest
-          pybind11-dev python3-dev cmake g++ make git)
+          python3-pytest-xdist pybind11-dev python3-dev cmake g++ make git)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -3,6 +3,8 @@ time step on the ground built at the other: its two rows differ in the step and 
 ground's key and in nothing else, and it refuses what timestep.table already runs. The
 ground-settling probe (studies/tunnel/ground_settling_probe.py) runs the study's own row
 and refuses no extra settling."""
+import types
+
 import pytest
 
 from yade_scripts.tunnel import ground, study
@@ -23,8 +25,11 @@ def test_the_rows_are_the_basic_case_at_each_step(probe):
             {k: v for k, v in basic.items() if k not in ("study", "timestep_safety")}
 
 
-def test_the_two_steps_have_two_grounds(probe):
-    # Otherwise the probe would load the ground the case builds anyway.
+def test_the_two_steps_have_two_grounds(probe, monkeypatch):
+    # Otherwise the probe would load the ground the case builds anyway. The key reads only
+    # the packing's specification, so the 11,000-particle packing is not generated here
+    # (about 2 minutes on a machine whose packing cache is empty).
+    monkeypatch.setattr(ground, "generate_packing", lambda spec: types.SimpleNamespace(spec=spec))
     keys = {ground.ground_key(study.case_from_row(probe.basic_row(s))) for s in probe.SAFETIES}
     assert len(keys) == 2
 
