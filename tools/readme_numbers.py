@@ -603,7 +603,9 @@ def tunnel_shared_runs() -> str:
     when its first ground's build starts and ends with its last case; cases of one
     revision belong to one run unless a case starts after every earlier one had ended.
     Only stored cases count: a reproduction written to scratch (--check-into) and a case
-    that failed are not in the span's case count, though they took part of its time."""
+    that failed are not in the span's case count, though they took part of its time; nor
+    is the time before the first build, when the grouping generates the packings that the
+    machine's cache lacks (16 minutes for seeds 2 and 3 on a fresh machine, bc4a179)."""
     import datetime as dt
     per = []
     for path in (REPO / "results/tunnel/cases").glob("*.json"):
@@ -611,7 +613,7 @@ def tunnel_shared_runs() -> str:
         g = d.get("stages", {}).get("ground", {})
         if not g.get("shared"):
             continue
-        end = dt.datetime.strptime(d["date_utc"], "%Y-%m-%dT%H:%M:%SZ").timestamp()
+        end = dt.datetime.strptime(d["date_utc"], "%Y-%m-%dT%H:%M:%SZ").replace(tzinfo=dt.timezone.utc).timestamp()
         per.append({"revision": d["git_revision"][:7], "end": end, "wall": d["wall_time_s"],
                     "start": end - d["wall_time_s"],
                     "ground": (d["seed"], round(g["shared_build_wall_s"], 3)),
@@ -634,7 +636,7 @@ def tunnel_shared_runs() -> str:
         grounds = sorted({c["ground"] for c in r})
         walls = pd.Series([c["wall"] for c in r])
         busy = (walls.sum() + sum(b for _, b in grounds)) / span
-        lines.append(f"| {r[0]['revision']} | {dt.datetime.utcfromtimestamp(start):%Y-%m-%d %H:%M} | "
+        lines.append(f"| {r[0]['revision']} | {dt.datetime.fromtimestamp(start, dt.timezone.utc):%Y-%m-%d %H:%M} | "
                      f"{len(r)} | {', '.join(f'{s}: {b:.0f}' for s, b in grounds)} | "
                      f"{walls.median():.0f} ({walls.min():.0f} - {walls.max():.0f}) | "
                      f"{span / 60:.0f} | {busy:.2f} | {span / 60 / len(r):.1f} |")
