@@ -442,6 +442,76 @@ def tunnel_trends() -> str:
     return "\n".join(lines)
 
 
+LAMBDAS = (0.6, 0.9, 1.0)
+
+
+def effects_against_basic(trends: "pd.DataFrame", basic_name, is_stale) -> tuple:
+    """(band, rows) of tunnel_built_effects. ``trends``: release_trends.csv's rows;
+    ``basic_name(seed)``: the basic case's name; ``is_stale(case)``: tools/stale.py's word.
+    band: {lambda: points} the range of the bolt-mass runs of seed 1 (None when fewer than
+    two). rows: per study and value, its seeds and, per lambda, the seed-by-seed
+    differences from the basic case (points), their stale marks, mean, and the count beyond
+    the band with the mean's sign."""
+    t = trends[(trends.bolt_model == "rigid") & (trends.ground == "built")].dropna(
+        subset=[f"crown_change_at_{x:g}" for x in LAMBDAS])
+    noise = t[(t.study == "bolt_mass") & (t.seed == 1)]
+    if len(noise) < 2:
+        return None, []
+    band = {x: 100 * float(np.ptp(noise[f"crown_change_at_{x:g}"])) for x in LAMBDAS}
+    basic = {int(r["seed"]): r for _, r in t.drop_duplicates("case").iterrows()
+             if r["case"] == basic_name(int(r["seed"]))}
+    variants = t[(t.study != "bolt_mass") & ~t.case.isin([basic_name(s) for s in basic])
+                 & t.seed.isin(list(basic))]
+    rows = []
+    for (name, value), g in variants.sort_values(["study", "value", "seed"]).groupby(
+            ["study", "value"], sort=False):
+        seeds = [int(s) for s in g.seed]
+        marks = [is_stale(c) or is_stale(basic_name(s)) for c, s in zip(g.case, seeds)]
+        per_lambda = {}
+        for x in LAMBDAS:
+            col = f"crown_change_at_{x:g}"
+            diffs = [100 * (r[col] - basic[s][col]) for s, (_, r) in zip(seeds, g.iterrows())]
+            mean = float(np.mean(diffs))
+            beyond = sum(abs(d) > band[x] and np.sign(d) == np.sign(mean) for d in diffs)
+            per_lambda[x] = dict(diffs=diffs, mean=mean, beyond=int(beyond))
+        rows.append(dict(study=name, value=value, seeds=seeds, stale=marks, **{
+            f"at_{x:g}": per_lambda[x] for x in LAMBDAS}))
+    return band, rows
+
+
+def tunnel_built_effects() -> str:
+    """Each parametric value on built grounds against the basic case of the same seed
+    (release_trends.csv, effects_against_basic): the crown's change against the
+    unsupported case minus the basic case's, in points, seed by seed, at lambda 0.6, 0.9
+    and 1; their mean; and in how many seeds the difference is beyond what one case
+    resolves, with the mean's sign. A case or basic case that tools/stale.py calls stale
+    is marked *: it ran code that has changed since."""
+    from yade_scripts.tunnel import study
+    reference = next(r for r in study.read_table(REPO / "studies/tunnel/support.table")
+                     if r["support"] == "bolts")
+    band, rows = effects_against_basic(
+        pd.read_csv(REPO / "results/tunnel/release_trends.csv"),
+        lambda seed: study.case_name(dict(reference, seed=seed)),
+        lambda case: reason_for(REPO / "results/tunnel/cases" / f"{case}.json") is not None)
+    if band is None:
+        return "(what one case resolves is not measured on built grounds yet)"
+    out = []
+    for r in rows:
+        cells = []
+        for x in LAMBDAS:
+            e = r[f"at_{x:g}"]
+            cells.append(" / ".join(f"{d:+.1f}{'*' if m else ''}"
+                                    for d, m in zip(e["diffs"], r["stale"]))
+                         + f" (mean {e['mean']:+.1f}; {e['beyond']} of {len(e['diffs'])})")
+        out.append(f"{r['study']} | {r['value']:g} | {', '.join(map(str, r['seeds']))} | "
+                   + " | ".join(cells))
+    return ("What one case resolves (the range of the basic case of seed 1 and its bolt-mass "
+            "variants): " + " / ".join(f"{band[x]:.1f}" for x in LAMBDAS)
+            + " points at lambda 0.6 / 0.9 / 1.\n\n"
+            + _table("study | value | seeds | lambda 0.6: minus the basic case, points, seed by "
+                     "seed (mean; how many beyond the band with its sign) | 0.9 | 1", out))
+
+
 def tunnel_seeds() -> str:
     """Every bolted case run at more than one seed, seed by seed: the crown at lambda 0.9
     against the unsupported case of the same overburden and seed, and the crown's wall
@@ -1435,7 +1505,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tunnel_shared_runs": tunnel_shared_runs,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
-          "tunnel_trends": tunnel_trends,
+          "tunnel_trends": tunnel_trends, "tunnel_built_effects": tunnel_built_effects,
           "tunnel_kirsch": tunnel_kirsch, "tunnel_seeds": tunnel_seeds, "grc_seeds": grc_seeds, "grc_brittle": grc_brittle,
           "lab": lab, "lab_sensitivity": lab_sensitivity,
           "table1_mechanisms": table1_mechanisms,

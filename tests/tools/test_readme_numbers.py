@@ -1,0 +1,50 @@
+"""tools/readme_numbers.py: the tunnel's effects against the basic case of the same seed
+are differences of the crown changes, counted beyond the band only with the mean's sign."""
+import importlib.util
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+spec = importlib.util.spec_from_file_location(
+    "readme_numbers_tool", Path(__file__).resolve().parents[2] / "tools" / "readme_numbers.py")
+readme_numbers = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(readme_numbers)
+
+
+def _row(study, case, seed, value, changes, ground="built", bolt_model="rigid"):
+    return dict(study=study, case=case, seed=seed, value=value, ground=ground,
+                bolt_model=bolt_model, **{f"crown_change_at_{x:g}": c
+                                          for x, c in zip((0.6, 0.9, 1.0), changes)})
+
+
+def test_effects_are_seed_by_seed_differences_from_the_basic_case():
+    rows = [
+        # what one case resolves: range 0.01 (1 point) at every lambda
+        _row("bolt_mass", "basic_s1", 1, 1.0, (-0.10, -0.20, -0.30)),
+        _row("bolt_mass", "mass_s1", 1, 0.99, (-0.11, -0.21, -0.31)),
+        _row("length", "basic_s2", 2, 8.0, (-0.05, -0.05, -0.05)),
+        # seed 1: 3 points lower at 0.6; seed 2: 2 points higher (against the mean's sign)
+        _row("length", "L14_s1", 1, 14.0, (-0.13, -0.20, -0.30)),
+        _row("length", "L14_s2", 2, 14.0, (-0.03, -0.05, -0.05)),
+        # reloaded grounds and bonded bolts never enter
+        _row("length", "L6_s1", 1, 6.0, (0.5, 0.5, 0.5), ground="reloaded"),
+        _row("length", "L6b_s1", 1, 6.0, (0.5, 0.5, 0.5), bolt_model="bonded"),
+    ]
+    band, effects = readme_numbers.effects_against_basic(
+        pd.DataFrame(rows), lambda seed: f"basic_s{seed}", lambda case: case == "L14_s2")
+    assert band[0.6] == pytest.approx(1.0)
+    assert [(e["study"], e["value"]) for e in effects] == [("length", 14.0)]
+    e = effects[0]
+    assert e["seeds"] == [1, 2] and e["stale"] == [False, True]
+    assert e["at_0.6"]["diffs"] == pytest.approx([-3.0, 2.0])
+    assert e["at_0.6"]["mean"] == pytest.approx(-0.5)
+    assert e["at_0.6"]["beyond"] == 1           # only seed 1 is beyond, with the mean's sign
+    assert e["at_1"]["diffs"] == pytest.approx([0.0, 0.0]) and e["at_1"]["beyond"] == 0
+
+
+def test_without_two_resolution_runs_there_is_no_band():
+    rows = [_row("bolt_mass", "basic_s1", 1, 1.0, (-0.1, -0.2, -0.3))]
+    band, effects = readme_numbers.effects_against_basic(
+        pd.DataFrame(rows), lambda seed: f"basic_s{seed}", lambda case: False)
+    assert band is None and effects == []
