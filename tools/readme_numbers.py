@@ -398,6 +398,18 @@ def _ground_kind(data: dict) -> str:
 _TREND_REPORT = None
 
 
+LAMBDAS = (0.6, 0.9, 1.0)
+
+
+def _resolution_runs(trends: "pd.DataFrame") -> "pd.DataFrame":
+    """What one case resolves: the rigid-bolt rows of release_trends.csv of the basic case
+    of seed 1 and its bolt-mass variants that have a reference (so a built ground's), runs
+    that differ by nothing the crown should feel."""
+    t = trends[(trends.bolt_model == "rigid") & (trends.study == "bolt_mass")
+               & (trends.seed == 1)]
+    return t.dropna(subset=[f"crown_change_at_{x:g}" for x in LAMBDAS])
+
+
 def tunnel_trends() -> str:
     """Each parametric study along the release with the rigid bolt (release_trends.csv,
     studies/tunnel/trend_report.py): the crown's change against the same ground's
@@ -406,7 +418,7 @@ def tunnel_trends() -> str:
     t = pd.read_csv(REPO / "results/tunnel/release_trends.csv")
     t = t[t.bolt_model == "rigid"]
     lams = (0.6, 0.9, 1.0)
-    noise = t[(t.study == "bolt_mass") & (t.seed == 1)].dropna(subset=["crown_change_at_0.6"])
+    noise = _resolution_runs(t)
     if len(noise) > 1:
         resolution = (f"Resolution: the basic case of seed 1 and its {len(noise) - 1} bolt-mass "
                       "variants at lambda 0.6 / 0.9 / 1 span "
@@ -442,19 +454,16 @@ def tunnel_trends() -> str:
     return "\n".join(lines)
 
 
-LAMBDAS = (0.6, 0.9, 1.0)
-
-
 def effects_against_basic(trends: "pd.DataFrame", basic_name, is_stale) -> tuple:
     """(band, rows) of tunnel_built_effects. ``trends``: release_trends.csv's rows;
     ``basic_name(seed)``: the basic case's name; ``is_stale(case)``: tools/stale.py's word.
     band: {lambda: points} the range of the bolt-mass runs of seed 1 (None when fewer than
     two). rows: per study and value, its seeds and, per lambda, the seed-by-seed
     differences from the basic case (points), their stale marks, mean, and the count beyond
-    the band with the mean's sign."""
+    the band with the mean's sign. A seed whose basic case is not stored is left out."""
     t = trends[(trends.bolt_model == "rigid") & (trends.ground == "built")].dropna(
         subset=[f"crown_change_at_{x:g}" for x in LAMBDAS])
-    noise = t[(t.study == "bolt_mass") & (t.seed == 1)]
+    noise = _resolution_runs(t)
     if len(noise) < 2:
         return None, []
     band = {x: 100 * float(np.ptp(noise[f"crown_change_at_{x:g}"])) for x in LAMBDAS}
