@@ -417,7 +417,7 @@ def tunnel_trends() -> str:
     bolt-mass runs' range first (what one case resolves)."""
     t = pd.read_csv(REPO / "results/tunnel/release_trends.csv")
     t = t[t.bolt_model == "rigid"]
-    lams = (0.6, 0.9, 1.0)
+    lams = LAMBDAS
     noise = _resolution_runs(t)
     if len(noise) > 1:
         resolution = (f"Resolution: the basic case of seed 1 and its {len(noise) - 1} bolt-mass "
@@ -684,7 +684,7 @@ def tunnel_shared_runs() -> str:
     Only stored cases count: a reproduction written to scratch (--check-into) and a case
     that failed are not in the span's case count, though they took part of its time; nor
     is the time before the first build, when the grouping generates the packings that the
-    machine's cache lacks (16 minutes for seeds 2 and 3 on a fresh machine, bc4a179)."""
+    machine's cache lacks (about 4 minutes a seed on a fresh machine, 2026-12-24)."""
     import datetime as dt
     per = []
     for path in (REPO / "results/tunnel/cases").glob("*.json"):
@@ -720,6 +720,33 @@ def tunnel_shared_runs() -> str:
                      f"{walls.median():.0f} ({walls.min():.0f} - {walls.max():.0f}) | "
                      f"{span / 60:.0f} | {busy:.2f} | {span / 60 / len(r):.1f} |")
     return "\n".join(lines)
+
+
+def tunnel_final_budget() -> str:
+    """Why final states are not comparable: the final stage is a budget of steps, so its
+    time is steps x dt, and dt falls with the bolts and the interface's normal stiffness.
+    Per support and interface kn, over the cases forked from shared grounds: dt (s), the
+    release's steps (set in seconds: release_time_s / dt) and the final stage's time (s)."""
+    groups = {}
+    for path in (REPO / "results/tunnel/cases").glob("*.json"):
+        d = _case(path.stem)
+        if not d.get("stages", {}).get("ground", {}).get("shared"):
+            continue
+        stage = d["stages"]["support_and_release"]
+        final = stage["final_equilibrium_steps"]
+        dt_s = d["stages"]["total"]["dt_s"]
+        support = d["row"]["support"]
+        kn = float(d["row"]["kn"]) if support == "bolts" else None
+        groups.setdefault((support, kn), []).append(
+            (dt_s, stage["steps"] - final, final * dt_s))
+    rows = []
+    for (support, kn), v in sorted(groups.items(), key=lambda g: (g[0][0], g[0][1] or 0)):
+        dt_s, release, budget = (np.array(c) for c in zip(*v))
+        rows.append(f"{support} | {'-' if kn is None else f'{kn:g}'} | {len(v)} | "
+                    f"{dt_s.min():.3g} - {dt_s.max():.3g} | {np.median(release):.0f} | "
+                    f"{budget.min():.1f} - {budget.max():.1f}")
+    return _table("support | interface kn (N/m^3) | cases | dt (s) | release steps, median | "
+                  "final stage (s; up to the budget, less where a case settled)", rows)
 
 
 def tunnel_grounds() -> str:
@@ -1511,7 +1538,7 @@ def result_status() -> str:
 
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
-          "tunnel_shared_runs": tunnel_shared_runs,
+          "tunnel_shared_runs": tunnel_shared_runs, "tunnel_final_budget": tunnel_final_budget,
           "tunnel_grounds": tunnel_grounds, "tunnel_key": tunnel_key,
           "tunnel_release": tunnel_release, "tunnel_effects": tunnel_effects,
           "tunnel_trends": tunnel_trends, "tunnel_built_effects": tunnel_built_effects,
