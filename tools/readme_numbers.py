@@ -301,8 +301,8 @@ def tunnel_key() -> str:
     """The support study's two cases (unsupported, basic bolts), seed by seed."""
     s = _summary_with_wall()
     s = s[s.study == "support"]
-    lines = ["| case | seed | wall max (mm) | crown (mm) | sidewalls (mm) | largest bolt force (kN, slab) | cracks | final state | steps | wall time (min) | revision |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| case | seed | wall max (mm) | crown (mm) | sidewalls (mm) | largest bolt force (kN, slab) | cracks | final state | steps | ground | wall time (min) | revision |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in s.sort_values(["support", "seed"], ascending=[False, True]).itertuples():
         bolts = r.support == "bolts"
         d = _case(r.case)
@@ -311,11 +311,14 @@ def tunnel_key() -> str:
                      f"{1e3 * r.max_wall_inward_m:.0f} | {1e3 * r.crown_wall_m:.0f} | "
                      f"{1e3 * r.sidewall_wall_m:.0f} | "
                      f"{r.max_bolt_force_N / 1e3:.0f} | {r.cracks:.0f} | {reached} | "
-                     f"{r.steps:.0f} | {r.wall_s / 60:.1f} | {str(d.get('git_revision'))[:7]} |")
+                     f"{r.steps:.0f} | {'shared' if d['stages']['ground'].get('shared') else 'own'} | "
+                     f"{r.wall_s / 60:.1f} | {str(d.get('git_revision'))[:7]} |")
     lines.append("\nnan: every grain of that 30 deg sector counts as detached from the wall "
                  "(wall.detached, a crown that caved in).")
     lines.append("\nnan (old runs): no wall particle is left in that 30 deg sector (all fell into the "
-                 "opening). Wall times: two cases at a time on the 2 cores (the test suite too, for 8 minutes of it).")
+                 "opening). Wall times: each case's own, two cases at a time on the 2 cores; a case "
+                 "whose ground was shared (forked from one build, studies/tunnel/shared_ground.py) "
+                 "counts the time after the ground, one that built its own ground counts the build too.")
     return "\n".join(lines)
 
 
@@ -1325,10 +1328,10 @@ def tunnel_built_ground() -> str:
                   "bolts vs none at 0.6 / 0.9 / 1 | final wall max (m) | revision", rows)
 
 
-def _built_bolted_cases() -> list:
-    """(table row, case, has a pair?, readings against its unsupported pair) of every bolted
-    case of the tunnel tables that ran on a built ground (its ground record holds its key:
-    GROUND_VERSION 2); the pair is readings.reference_key's, also on a built ground."""
+def _built_cases() -> list:
+    """(table row with its table's name, case) of every stored case of the tunnel tables
+    (the closed-form check's left out) that ran on a built ground (its ground record holds
+    its key: GROUND_VERSION 2). A case named by several tables comes with each row."""
     from yade_scripts.tunnel import readings, study
     rows = []
     tables = sorted((REPO / "studies" / "tunnel").glob("*.table"),
@@ -1337,7 +1340,49 @@ def _built_bolted_cases() -> list:
         if t.name == "grc_check.table":
             continue
         rows += [dict(r, table=t.stem) for r in study.read_table(t)]
-    cases = [(r, d) for r, d in readings.stored_cases(rows) if _ground_kind(d) == "built"]
+    return [(r, d) for r, d in readings.stored_cases(rows) if _ground_kind(d) == "built"]
+
+
+def final_states_by_support(cases, settled, wall_max_m) -> dict:
+    """support -> ([(case name, wall max m) settled], [... still moving]) over (table row,
+    case) pairs, each case once however many tables name it."""
+    seen, groups = set(), {"none": ([], []), "bolts": ([], [])}
+    for r, d in cases:
+        if d["name"] in seen:
+            continue
+        seen.add(d["name"])
+        groups[r["support"]][0 if settled(d) else 1].append((d["name"], wall_max_m(d)))
+    return groups
+
+
+def tunnel_final_states() -> str:
+    """How many cases on built grounds come to rest within the final budget
+    (tunnel.settling), unsupported and bolted apart, with the settled ones named and the
+    wall maxima of both kinds: whether a final state can carry a finding."""
+    from yade_scripts.tunnel import study
+    groups = final_states_by_support(_built_cases(), lambda d: _final_state(d) == "settled",
+                                     lambda d: study.case_wall(d)["max_wall_inward_m"])
+
+    def rng(items):
+        return f"{min(w for _, w in items):.2f} - {max(w for _, w in items):.2f}" if items else "-"
+    out = []
+    for support, label in (("none", "unsupported"), ("bolts", "bolted")):
+        settled, moving = groups[support]
+        fresh = sum(reason_for(REPO / "results" / "tunnel" / "cases" / f"{n}.json") is None
+                    for n, _ in settled + moving)
+        names = ", ".join(f"{n} ({w:.2f} m)" for n, w in sorted(settled)) or "none"
+        out.append(f"{label} | {len(settled) + len(moving)} ({fresh} up to date) | "
+                   f"{len(settled)} | {rng(settled)} | {rng(moving)} | {names}")
+    return _table("support | cases on built grounds | settled within the budget | wall max, "
+                  "settled (m) | wall max, still moving (m) | the settled cases", out)
+
+
+def _built_bolted_cases() -> list:
+    """(table row, case, has a pair?, readings against its unsupported pair) of every bolted
+    case of the tunnel tables that ran on a built ground (its ground record holds its key:
+    GROUND_VERSION 2); the pair is readings.reference_key's, also on a built ground."""
+    from yade_scripts.tunnel import readings
+    cases = _built_cases()
     refs = {readings.reference_key(r): d for r, d in cases if r["support"] == "none"}
     out = []
     for r, d in sorted(cases, key=lambda c: (c[0]["table"] != "support", c[0]["table"],
@@ -1557,6 +1602,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
           "step_ground_probe": step_ground_probe, "tunnel_built_ground": tunnel_built_ground,
           "tunnel_built_cases": tunnel_built_cases,
+          "tunnel_final_states": tunnel_final_states,
           "tunnel_bolt_model_choice": tunnel_bolt_model_choice,
           "table1_pullout_fit": table1_pullout_fit,
           "table1_pullout_trends": table1_pullout_trends, "tunnel_reduced_probes": tunnel_reduced_probes,

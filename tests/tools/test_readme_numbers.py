@@ -48,3 +48,14 @@ def test_without_two_resolution_runs_there_is_no_band():
     band, effects = readme_numbers.effects_against_basic(
         pd.DataFrame(rows), lambda seed: f"basic_s{seed}", lambda case: False)
     assert band is None and effects == []
+
+
+def test_final_states_count_each_case_once_by_support():
+    basic = {"name": "basic_s1", "settled": True, "wall": 0.7}
+    cases = [({"support": "bolts"}, basic), ({"support": "bolts"}, basic),  # two tables
+             ({"support": "bolts"}, {"name": "L6_s1", "settled": False, "wall": 5.0}),
+             ({"support": "none"}, {"name": "none_s1", "settled": False, "wall": 18.0})]
+    groups = readme_numbers.final_states_by_support(cases, lambda d: d["settled"],
+                                                    lambda d: d["wall"])
+    assert groups["bolts"] == ([("basic_s1", 0.7)], [("L6_s1", 5.0)])
+    assert groups["none"] == ([], [("none_s1", 18.0)])
