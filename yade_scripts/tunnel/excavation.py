@@ -7,7 +7,16 @@ that neighbour, so that at release lambda = 0 nothing has changed; the perimeter
 then scaled by (1 - lambda) as lambda goes from 0 to 1: the fictitious support pressure
 of the convergence-confinement method, p_i = (1 - lambda) p_0. YADE's convention: an
 interaction's ``normalForce + shearForce`` is the force on its body ``id2``
-(tests/yade_scripts/tunnel/test_excavation.py checks it).
+(tests/yade_scripts/tunnel/test_tunnel.py checks it).
+
+Each removed contact's force keeps its direction in space and acts at the material point
+of the perimeter particle where it acted, so its moment turns with the particle
+(``follower_torque_Nm``, updated every step by ``Opening.torque_engine``). Why: a torque
+held constant does work without bound on a particle that turns freely. A perimeter grain
+whose bonds have all broken, held in place by a bolt's interface (a force through its
+centre), spun up under it until the kinetic energy guard stopped the case (the bolted
+case of 100 m cover, seed 1, at lambda 0.53: one grain at 167 rad/s). The forces at
+material points are conservative, so such a grain swings instead.
 """
 from __future__ import annotations
 
@@ -28,11 +37,13 @@ class Opening:
     removed_ids: list
     perimeter_ids: np.ndarray
     released_force_N: np.ndarray      # (n, 2), on the perimeter particles at lambda = 0
-    released_torque_Nm: np.ndarray    # (n,), about +z
+    released_torque_Nm: np.ndarray    # (n,), about +z, at the orientation of excavation
+    released_radial_moment_Nm: np.ndarray   # (n,), sum of arm . force (follower_torque_Nm)
     rock_ids: np.ndarray               # the rock left
     rock_xy0: np.ndarray               # their positions at excavation (m)
     lam: float = 0.0
     history: list = field(default_factory=list)   # (lambda, crown, mean inward) records
+    rotation_rad: np.ndarray = None   # (n,), each perimeter particle's turn since excavation
     free_body: bool = False
     """True for the hydrostatic check, held on two sides only (``ground.roller_sides``):
     the opening's neighbourhood then also translates a little towards them, and
@@ -48,6 +59,11 @@ class Opening:
         d = self.perimeter_xy0 - np.asarray(self.centre)
         return np.degrees(np.arctan2(d[:, 1], d[:, 0])) % 360.0
 
+    def __post_init__(self):
+        if self.rotation_rad is None:
+            self.rotation_rad = np.zeros(len(self.perimeter_ids))
+        self._states = None
+
     def set_release(self, lam: float):
         """Perimeter loads at release lam (-): (1 - lam) times those at excavation."""
         from yade import O
@@ -55,9 +71,41 @@ class Opening:
             raise ValueError(f"release lambda must be in [0, 1] (-), got {lam!r}")
         self.lam = float(lam)
         keep = 1.0 - self.lam
-        for i, f, t in zip(self.perimeter_ids, self.released_force_N, self.released_torque_Nm):
+        for i, f in zip(self.perimeter_ids, self.released_force_N):
             O.forces.setPermF(int(i), (keep * f[0], keep * f[1], 0.0))
-            O.forces.setPermT(int(i), (0.0, 0.0, keep * t))
+        self._set_torques()
+
+    def _set_torques(self):
+        from yade import O
+        torque = (1.0 - self.lam) * follower_torque_Nm(
+            self.released_torque_Nm, self.released_radial_moment_Nm, self.rotation_rad)
+        for i, t in zip(self.perimeter_ids, torque):
+            O.forces.setPermT(int(i), (0.0, 0.0, float(t)))
+
+    def follow_rotations(self):
+        """Add each perimeter particle's turn of the last step (angular velocity times
+        O.dt, as NewtonIntegrator turns it) and set the torques for it."""
+        from yade import O
+        from .. import _pim
+        if self._states is None:
+            self._states = [O.bodies[int(i)].state for i in self.perimeter_ids]
+        self.rotation_rad += _pim.gather_z(self._states, "angVel") * O.dt
+        if self.lam < 1.0:   # at full release every perimeter load is zero
+            self._set_torques()
+
+    def torque_engine(self):
+        """A PyRunner, after NewtonIntegrator, that calls follow_rotations every step."""
+        from ..common.runners import python_runner
+        return python_runner(self.follow_rotations, 1, "perimeter_torques")
+
+
+def follower_torque_Nm(torque_Nm, radial_moment_Nm, rotation_rad):
+    """Moment (N m, about +z) of forces f_k fixed in direction, acting at material points
+    at arms a_k from the particle's centre, once the particle has turned by rotation_rad:
+    each arm turns with it, so the moment is T cos(phi) - D sin(phi), with T = sum a_k x f_k
+    and D = sum a_k . f_k at the orientation of excavation."""
+    return (np.asarray(torque_Nm) * np.cos(rotation_rad)
+            - np.asarray(radial_moment_Nm) * np.sin(rotation_rad))
 
 
 def tunnel_centre(case: TunnelCase, surface_y_m: float) -> tuple:
@@ -97,8 +145,9 @@ def excavate(case: TunnelCase, ground) -> Opening:
             f = f12 if other == inter.id2 else -f12
             arm = inter.geom.contactPoint - O.bodies[other].state.pos
             torque = arm[0] * f[1] - arm[1] * f[0]
-            fx, fy, tz = loads.get(other, (0.0, 0.0, 0.0))
-            loads[other] = (fx + f[0], fy + f[1], tz + torque)
+            radial = arm[0] * f[0] + arm[1] * f[1]
+            fx, fy, tz, dz = loads.get(other, (0.0, 0.0, 0.0, 0.0))
+            loads[other] = (fx + f[0], fy + f[1], tz + torque, dz + radial)
     for i in inside:
         O.bodies.erase(i)
     perimeter = np.array(sorted(loads), dtype=np.int64)
@@ -107,9 +156,11 @@ def excavate(case: TunnelCase, ground) -> Opening:
                     for i in rock])
     opening = Opening(centre, g.radius_m, sorted(inside), perimeter,
                       np.array([loads[i][:2] for i in perimeter]),
-                      np.array([loads[i][2] for i in perimeter]), rock, xy0,
+                      np.array([loads[i][2] for i in perimeter]),
+                      np.array([loads[i][3] for i in perimeter]), rock, xy0,
                       free_body=case.hydrostatic_stress_Pa is not None)
     opening.set_release(0.0)
+    O.engines = O.engines + [opening.torque_engine()]
     return opening
 
 
