@@ -9,14 +9,16 @@ of the convergence-confinement method, p_i = (1 - lambda) p_0. YADE's convention
 interaction's ``normalForce + shearForce`` is the force on its body ``id2``
 (tests/yade_scripts/tunnel/test_tunnel.py checks it).
 
-Each removed contact's force keeps its direction in space and acts at the material point
-of the perimeter particle where it acted, so its moment turns with the particle
-(``follower_torque_Nm``, updated every step by ``Opening.torque_engine``). Why: a torque
-held constant does work without bound on a particle that turns freely. A perimeter grain
-whose bonds have all broken, held in place by a bolt's interface (a force through its
-centre), spun up under it until the kinetic energy guard stopped the case (the bolted
-case of 100 m cover, seed 1, at lambda 0.53: one grain at 167 rad/s). The forces at
-material points are conservative, so such a grain swings instead.
+A perimeter grain that has come loose (none of its contacts carries a force: every bond
+broken, nothing pressing on it) is no longer wall, and its loads are released for good
+(``Opening.release_loose_grains``, every LOOSE_CHECK_EVERY_STEPS steps by
+``Opening.loose_grain_engine``). Why: held constant, the torque of the removed contacts does
+work without bound on a grain that turns freely. In the bolted case at 100 m cover, seed 1,
+a loose perimeter grain held by a bolt's interface (a force through its centre) spun up to
+167 rad/s until the kinetic energy guard stopped the case at lambda 0.53. Letting the
+removed contacts' forces turn with the grain instead (forces at material points) makes a
+compressed grain unstable in rotation: it doubled the basic case's mean convergence at
+lambda 0.3.
 """
 from __future__ import annotations
 
@@ -37,13 +39,13 @@ class Opening:
     removed_ids: list
     perimeter_ids: np.ndarray
     released_force_N: np.ndarray      # (n, 2), on the perimeter particles at lambda = 0
-    released_torque_Nm: np.ndarray    # (n,), about +z, at the orientation of excavation
-    released_radial_moment_Nm: np.ndarray   # (n,), sum of arm . force (follower_torque_Nm)
+    released_torque_Nm: np.ndarray    # (n,), about +z
     rock_ids: np.ndarray               # the rock left
     rock_xy0: np.ndarray               # their positions at excavation (m)
     lam: float = 0.0
     history: list = field(default_factory=list)   # (lambda, crown, mean inward) records
-    rotation_rad: np.ndarray = None   # (n,), each perimeter particle's turn since excavation
+    loaded: np.ndarray = None   # (n,) bool: the perimeter grain still carries its loads
+    loosened: list = field(default_factory=list)   # (id, lambda, step) of each released grain
     free_body: bool = False
     """True for the hydrostatic check, held on two sides only (``ground.roller_sides``):
     the opening's neighbourhood then also translates a little towards them, and
@@ -60,52 +62,52 @@ class Opening:
         return np.degrees(np.arctan2(d[:, 1], d[:, 0])) % 360.0
 
     def __post_init__(self):
-        if self.rotation_rad is None:
-            self.rotation_rad = np.zeros(len(self.perimeter_ids))
-        self._states = None
+        if self.loaded is None:
+            self.loaded = np.ones(len(self.perimeter_ids), dtype=bool)
 
     def set_release(self, lam: float):
-        """Perimeter loads at release lam (-): (1 - lam) times those at excavation."""
+        """Perimeter loads at release lam (-): (1 - lam) times those at excavation, on the
+        grains that have not come loose."""
         from yade import O
         if not 0.0 <= lam <= 1.0:
             raise ValueError(f"release lambda must be in [0, 1] (-), got {lam!r}")
         self.lam = float(lam)
         keep = 1.0 - self.lam
-        for i, f in zip(self.perimeter_ids, self.released_force_N):
-            O.forces.setPermF(int(i), (keep * f[0], keep * f[1], 0.0))
-        self._set_torques()
+        for i, f, t, on in zip(self.perimeter_ids, self.released_force_N,
+                               self.released_torque_Nm, self.loaded):
+            k = keep if on else 0.0
+            O.forces.setPermF(int(i), (k * f[0], k * f[1], 0.0))
+            O.forces.setPermT(int(i), (0.0, 0.0, k * t))
 
-    def _set_torques(self):
+    def release_loose_grains(self):
+        """Release for good the loads of each perimeter grain that touches nothing: no real
+        interaction of it carries a normal or shear force."""
         from yade import O
-        torque = (1.0 - self.lam) * follower_torque_Nm(
-            self.released_torque_Nm, self.released_radial_moment_Nm, self.rotation_rad)
-        for i, t in zip(self.perimeter_ids, torque):
-            O.forces.setPermT(int(i), (0.0, 0.0, float(t)))
+        for k in np.flatnonzero(self.loaded):
+            i = int(self.perimeter_ids[k])
+            if not any(_carries_force(inter) for inter in O.interactions.withBody(i)):
+                self.loaded[k] = False
+                O.forces.setPermF(i, (0.0, 0.0, 0.0))
+                O.forces.setPermT(i, (0.0, 0.0, 0.0))
+                self.loosened.append((i, self.lam, int(O.iter)))
 
-    def follow_rotations(self):
-        """Add each perimeter particle's turn of the last step (angular velocity times
-        O.dt, as NewtonIntegrator turns it) and set the torques for it."""
-        from yade import O
-        from .. import _pim
-        if self._states is None:
-            self._states = [O.bodies[int(i)].state for i in self.perimeter_ids]
-        self.rotation_rad += _pim.gather_z(self._states, "angVel") * O.dt
-        if self.lam < 1.0:   # at full release every perimeter load is zero
-            self._set_torques()
-
-    def torque_engine(self):
-        """A PyRunner, after NewtonIntegrator, that calls follow_rotations every step."""
+    def loose_grain_engine(self):
+        """A PyRunner calling release_loose_grains every LOOSE_CHECK_EVERY_STEPS steps."""
         from ..common.runners import python_runner
-        return python_runner(self.follow_rotations, 1, "perimeter_torques")
+        return python_runner(self.release_loose_grains, LOOSE_CHECK_EVERY_STEPS, "loose_grains")
 
 
-def follower_torque_Nm(torque_Nm, radial_moment_Nm, rotation_rad):
-    """Moment (N m, about +z) of forces f_k fixed in direction, acting at material points
-    at arms a_k from the particle's centre, once the particle has turned by rotation_rad:
-    each arm turns with it, so the moment is T cos(phi) - D sin(phi), with T = sum a_k x f_k
-    and D = sum a_k . f_k at the orientation of excavation."""
-    return (np.asarray(torque_Nm) * np.cos(rotation_rad)
-            - np.asarray(radial_moment_Nm) * np.sin(rotation_rad))
+LOOSE_CHECK_EVERY_STEPS = 20
+"""How often the perimeter grains are checked for having come loose. The loose grain of
+the 100 m case gained 0.07 rad/s per step under its torque at lambda 0.5: 1.4 rad/s in 20
+steps, about 1e4 J, against the 9.5e7 J at which the guard stopped that case."""
+
+
+def _carries_force(inter) -> bool:
+    if not inter.isReal:
+        return False
+    ph = inter.phys
+    return ph.normalForce.squaredNorm() > 0.0 or ph.shearForce.squaredNorm() > 0.0
 
 
 def tunnel_centre(case: TunnelCase, surface_y_m: float) -> tuple:
@@ -145,9 +147,8 @@ def excavate(case: TunnelCase, ground) -> Opening:
             f = f12 if other == inter.id2 else -f12
             arm = inter.geom.contactPoint - O.bodies[other].state.pos
             torque = arm[0] * f[1] - arm[1] * f[0]
-            radial = arm[0] * f[0] + arm[1] * f[1]
-            fx, fy, tz, dz = loads.get(other, (0.0, 0.0, 0.0, 0.0))
-            loads[other] = (fx + f[0], fy + f[1], tz + torque, dz + radial)
+            fx, fy, tz = loads.get(other, (0.0, 0.0, 0.0))
+            loads[other] = (fx + f[0], fy + f[1], tz + torque)
     for i in inside:
         O.bodies.erase(i)
     perimeter = np.array(sorted(loads), dtype=np.int64)
@@ -156,11 +157,10 @@ def excavate(case: TunnelCase, ground) -> Opening:
                     for i in rock])
     opening = Opening(centre, g.radius_m, sorted(inside), perimeter,
                       np.array([loads[i][:2] for i in perimeter]),
-                      np.array([loads[i][2] for i in perimeter]),
-                      np.array([loads[i][3] for i in perimeter]), rock, xy0,
+                      np.array([loads[i][2] for i in perimeter]), rock, xy0,
                       free_body=case.hydrostatic_stress_Pa is not None)
     opening.set_release(0.0)
-    O.engines = O.engines + [opening.torque_engine()]
+    O.engines = O.engines + [opening.loose_grain_engine()]
     return opening
 
 

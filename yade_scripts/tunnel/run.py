@@ -130,7 +130,9 @@ def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None
                                      "final_bolt_unbalanced_ratio": final["bolt_ratio"],
                                      "final_wall_speed_m_per_s": final["wall_speed_m_per_s"],
                                      "final_equilibrium_steps": final["steps"],
-                                     "final_history": final["history"]}
+                                     "final_history": final["history"],
+                                     "perimeter_grains_loosened": [list(x) for x in
+                                                                   opening.loosened]}
     cracks.snapshot()
     O.engines = [e for e in O.engines if e.label != "tunnel_watch"]
     result = measure.measure(case, g, opening, system, cracks)

@@ -1,74 +1,62 @@
-"""The perimeter loads of the excavation (yade_scripts/tunnel/excavation.py): the removed
-contacts' forces act at material points of the perimeter particle, so their moment turns
-with it, and a particle that turns freely swings under them instead of spinning up."""
-import math
-
+"""The perimeter loads of the excavation (yade_scripts/tunnel/excavation.py): a perimeter
+grain that comes loose loses its loads for good, so the removed contacts' torque cannot
+spin it up; a grain still pressed by the rock keeps them, scaled by (1 - lambda)."""
 import numpy as np
 import pytest
 
-from yade_scripts.tunnel.excavation import Opening, follower_torque_Nm
+from yade_scripts.tunnel.excavation import LOOSE_CHECK_EVERY_STEPS, Opening
+
+RADIUS = 1.0
+TORQUE = 2e3      # N m, the removed contacts' moment about the grain's centre
+FORCE = (3e3, -1e3)
 
 
-def test_follower_torque_is_the_moment_of_the_turned_arms():
-    rng = np.random.default_rng(3)
-    arms, forces = rng.normal(size=(5, 2)), rng.normal(size=(5, 2))
-    torque = np.sum(arms[:, 0] * forces[:, 1] - arms[:, 1] * forces[:, 0])
-    radial = np.sum(arms[:, 0] * forces[:, 0] + arms[:, 1] * forces[:, 1])
-    for phi in (0.0, 0.3, -2.0, 7.0):
-        c, s = math.cos(phi), math.sin(phi)
-        turned = arms @ np.array([[c, s], [-s, c]])     # each arm turned by phi
-        expected = np.sum(turned[:, 0] * forces[:, 1] - turned[:, 1] * forces[:, 0])
-        assert follower_torque_Nm(torque, radial, phi) == pytest.approx(expected, abs=1e-12)
-
-
-def _free_grain(fresh_scene, pure_couple_N):
-    """One free grain (no contact, no gravity, no damping) loaded like a perimeter
-    particle by a pure couple: +F and -F at opposite ends of a diameter, across it."""
+def _scene(fresh_scene, pressed: bool):
+    """A perimeter grain (free to turn about z, held in place; no gravity, no damping) with
+    the loads of the removed contacts; pressed: overlapping a fixed neighbour (a frictional
+    contact that stays), else touching nothing."""
     from yade import utils
     from yade import wrapper as w
     O = fresh_scene
-    radius = 1.0
-    grain = O.bodies.append(utils.sphere((0, 0, 0), radius, fixed=False))
-    O.bodies[grain].state.blockedDOFs = "zXY"
-    O.engines = [w.ForceResetter(), w.NewtonIntegrator(damping=0.0, label="newton")]
-    O.dt = 1e-3
-    opening = Opening(centre=(0.0, -10.0), radius_m=9.0, removed_ids=[],
-                      perimeter_ids=np.array([grain]), released_force_N=np.zeros((1, 2)),
-                      released_torque_Nm=np.array([2 * radius * pure_couple_N]),
-                      released_radial_moment_Nm=np.array([0.0]),
-                      rock_ids=np.array([grain]), rock_xy0=np.zeros((1, 2)))
-    opening.set_release(0.0)
-    O.engines = O.engines + [opening.torque_engine()]
+    O.materials.append(w.FrictMat(young=1e9, poisson=0.3, frictionAngle=0.5, density=2600))
+    grain = O.bodies.append(utils.sphere((0, 0, 0), RADIUS))
+    O.bodies[grain].state.blockedDOFs = "xyzXY"
+    if pressed:
+        O.bodies.append(utils.sphere((0, -1.99 * RADIUS, 0), RADIUS, fixed=True))
+    O.engines = [w.ForceResetter(), w.InsertionSortCollider([w.Bo1_Sphere_Aabb()]),
+                 w.InteractionLoop([w.Ig2_Sphere_Sphere_ScGeom()], [w.Ip2_FrictMat_FrictMat_FrictPhys()],
+                                   [w.Law2_ScGeom_FrictPhys_CundallStrack()]),
+                 w.NewtonIntegrator(damping=0.0)]
+    O.dt = 1e-4
+    opening = Opening(centre=(0.0, 10.0), radius_m=9.0, removed_ids=[],
+                      perimeter_ids=np.array([grain]), released_force_N=np.array([FORCE]),
+                      released_torque_Nm=np.array([TORQUE]), rock_ids=np.array([grain]),
+                      rock_xy0=np.zeros((1, 2)))
+    opening.set_release(0.4)
+    O.engines = O.engines + [opening.loose_grain_engine()]
     return O, grain, opening
 
 
-def test_a_free_perimeter_grain_swings_and_does_not_spin_up(fresh_scene):
-    # Under a torque held at its value of excavation, 2 R F, the grain would gain
-    # 2 R F phi of energy, without bound; with the arms turning, the couple's potential
-    # -2 R F sin(phi) bounds its spin by sqrt(2 * 2 R F / I) and its turn by [0, pi].
-    couple = 1e3
-    O, grain, opening = _free_grain(fresh_scene, couple)
+def test_a_loose_grain_loses_its_loads_and_does_not_spin_up(fresh_scene):
+    O, grain, opening = _scene(fresh_scene, pressed=False)
     inertia = O.bodies[grain].state.inertia[2]
-    bound = math.sqrt(2 * 2 * 1.0 * couple / inertia)
-    spins, turns = [], []
-    for _ in range(60):
-        O.run(200, True)
-        spins.append(abs(O.bodies[grain].state.angVel[2]))
-        turns.append(opening.rotation_rad[0])
-    period_steps = 2 * math.pi / bound / O.dt     # well inside the run's 12,000 steps
-    assert 60 * 200 > 2 * period_steps
-    assert max(spins) <= 1.01 * bound
-    assert max(spins) > 0.9 * bound                 # it does swing through the bottom
-    assert -0.01 <= min(turns) and max(turns) <= math.pi + 0.01
-    # The turn the opening follows is the grain's own (YADE's orientation; 1.2e-6 rad
-    # apart after 12,000 steps of about 1.6 mrad each).
-    axis, angle = O.bodies[grain].state.ori.toAxisAngle()
-    assert math.remainder(opening.rotation_rad[0] - angle * np.sign(axis[2]), 2 * math.pi) \
-        == pytest.approx(0.0, abs=1e-4)
+    O.run(20 * LOOSE_CHECK_EVERY_STEPS, True)
+    # Held at 0.6 of its value, the torque would have spun it to 0.6 T t / I by now.
+    held = 0.6 * TORQUE * O.iter * O.dt / inertia
+    spin = abs(O.bodies[grain].state.angVel[2])
+    assert spin <= 0.6 * TORQUE * (LOOSE_CHECK_EVERY_STEPS + 2) * O.dt / inertia
+    assert spin < 0.06 * held
+    assert list(opening.loaded) == [False]
+    assert opening.loosened[0][:2] == (grain, pytest.approx(0.4))
+    opening.set_release(0.5)     # released for good: no load comes back
+    assert O.forces.permT(grain).norm() == 0.0 and O.forces.permF(grain).norm() == 0.0
 
 
-def test_loads_vanish_at_full_release(fresh_scene):
-    O, grain, opening = _free_grain(fresh_scene, 1e3)
+def test_a_pressed_grain_keeps_its_loads(fresh_scene):
+    O, grain, opening = _scene(fresh_scene, pressed=True)
+    O.run(5 * LOOSE_CHECK_EVERY_STEPS, True)
+    assert list(opening.loaded) == [True] and opening.loosened == []
+    assert O.forces.permT(grain)[2] == pytest.approx(0.6 * TORQUE)
+    assert O.forces.permF(grain)[0] == pytest.approx(0.6 * FORCE[0])
     opening.set_release(1.0)
-    O.run(50, True)
-    assert O.bodies[grain].state.angVel.norm() < 1e-12
+    assert O.forces.permT(grain).norm() == 0.0
