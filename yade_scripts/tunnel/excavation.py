@@ -17,8 +17,8 @@ work without bound on a grain that turns freely. In the bolted case at 100 m cov
 a loose perimeter grain held by a bolt's interface (a force through its centre) spun up to
 167 rad/s until the kinetic energy guard stopped the case at lambda 0.53. Letting the
 removed contacts' forces turn with the grain instead (forces at material points) makes a
-compressed grain unstable in rotation: it doubled the basic case's mean convergence at
-lambda 0.3.
+compressed grain unstable in rotation: the basic case's mean convergence at lambda 0.3
+read 0.130 m against 0.046 m.
 """
 from __future__ import annotations
 
