@@ -1517,8 +1517,32 @@ def tunnel_rerun() -> str:
     """Each tunnel case rerun since the snapshot (results/tunnel/before_rerun.csv, made by
     tools/snapshot_cases.py before the rerun) against its predecessor: the same row of
     the same table, the code of the rerun (the rigid bolt; tools/stale.py: up to date)."""
+    return _rerun_against("before_rerun.csv")
+
+
+def tunnel_loose_grain_rerun() -> str:
+    """Each tunnel case rerun after the loose-grain fix (d18c88e) against the case stored
+    before it (results/tunnel/before_loose_grain_fix.csv: tools/snapshot_cases.py --at
+    bb9239d, the last commit before the fix's results), and the grains the rerun released
+    before lambda = 1 (the fix changes a case only from the first of them)."""
     import json
-    before = pd.read_csv(REPO / "results" / "tunnel" / "before_rerun.csv").set_index("case")
+    table = _rerun_against("before_loose_grain_fix.csv", cracks=True)
+    early = []
+    for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json")):
+        released = json.loads(f.read_text())["stages"]["support_and_release"].get(
+            "perimeter_grains_loosened")
+        if released is not None and not reason_for(f):
+            lams = [lam for _, lam, _ in released if lam < 1.0]
+            early.append(f"{f.stem}: {len(released)} released, {len(lams)} before lambda 1"
+                         + (f" (at {', '.join(f'{x:.3g}' for x in lams)})" if lams else ""))
+    return table + "\n\nGrains released by the reruns (lambda printed to 3 digits; "                  "1 - 2e-16 reads 1):\n\n" + "\n".join(f"- {e}" for e in early)
+
+
+def _rerun_against(snapshot: str, cracks: bool = False) -> str:
+    """The up-to-date cases whose revision differs from their row in the snapshot
+    (results/tunnel/<snapshot>), each against it."""
+    import json
+    before = pd.read_csv(REPO / "results" / "tunnel" / snapshot).set_index("case")
     rows = []
     for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json")):
         if f.stem not in before.index or reason_for(f):
@@ -1540,12 +1564,13 @@ def tunnel_rerun() -> str:
                     f"{pair('crown_at_0.6_m')} | {pair('crown_at_0.9_m')} | "
                     f"{pair('crown_at_1_m')} | {pair('max_wall_inward_m', 1.0, '.2f')} | "
                     f"{state(old)} / {state(new)} | {pair('max_bolt_force_N', 1e-3)} | "
-                    f"{str(old['git_revision'])[:7]} / {str(new['git_revision'])[:7]}")
+                    + (f"{pair('cracks', 1.0)} | " if cracks else "")
+                    + f"{str(old['git_revision'])[:7]} / {str(new['git_revision'])[:7]}")
     if not rows:
         return "(no case rerun yet)"
     return _table("case | bolt model, before / rerun | crown at lambda 0.6 (mm) | at 0.9 | at 1 | "
-                  "final wall max (m) | final state | largest bolt force (kN, slab) | revision",
-                  rows)
+                  "final wall max (m) | final state | largest bolt force (kN, slab) | "
+                  + ("cracks | " if cracks else "") + "revision", rows)
 
 
 def result_status() -> str:
@@ -1607,7 +1632,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "table1_pullout_fit": table1_pullout_fit,
           "table1_pullout_trends": table1_pullout_trends, "tunnel_reduced_probes": tunnel_reduced_probes,
           "result_status": result_status,
-          "tunnel_rerun": tunnel_rerun}
+          "tunnel_rerun": tunnel_rerun, "tunnel_loose_grain_rerun": tunnel_loose_grain_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 

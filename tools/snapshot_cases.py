@@ -2,6 +2,7 @@
 file (results/tunnel/cases/*.json as committed), with what a rerun is compared on.
 
     python3 tools/snapshot_cases.py results/tunnel/before_rerun.csv
+    python3 tools/snapshot_cases.py --at REV OUT.csv   (the case files as committed at REV)
 
 Why: a rerun writes each case over its predecessor, and the README compares the two
 (tools/readme_numbers.py, block tunnel_rerun). The wall is read by the code as it is
@@ -38,10 +39,25 @@ def case_row(data: dict) -> dict:
             "wall_s": data["stages"]["total"]["wall_s"]}
 
 
+def committed_cases(revision: str) -> list:
+    """The case files of results/tunnel/cases as committed at ``revision`` (parsed)."""
+    import subprocess
+    rel = CASES_DIR.relative_to(REPO).as_posix()
+    names = subprocess.run(["git", "ls-tree", "--name-only", f"{revision}:{rel}"], cwd=REPO,
+                           capture_output=True, text=True, check=True).stdout.split()
+    return [json.loads(subprocess.run(["git", "show", f"{revision}:{rel}/{n}"], cwd=REPO,
+                                      capture_output=True, text=True, check=True).stdout)
+            for n in sorted(names) if n.endswith(".json")]
+
+
 def main(argv) -> int:
-    if len(argv) != 1:
+    if len(argv) == 3 and argv[0] == "--at":
+        cases, argv = committed_cases(argv[1]), argv[2:]
+    elif len(argv) == 1:
+        cases = [json.loads(f.read_text()) for f in sorted(CASES_DIR.glob("*.json"))]
+    else:
         raise SystemExit(__doc__)
-    rows = [case_row(json.loads(f.read_text())) for f in sorted(CASES_DIR.glob("*.json"))]
+    rows = [case_row(d) for d in cases]
     write_csv(Path(argv[0]), pd.DataFrame(rows))
     print(f"{argv[0]}: {len(rows)} cases")
     return 0
