@@ -202,7 +202,9 @@ def release(opening: Opening, lam_to: float, time_per_unit_s: float, record_ever
     while done < total:
         chunk = min(record_every, total - done)
         done += chunk
-        opening.set_release(lam0 + (lam_to - lam0) * done / total)
+        # The last chunk ends at lam_to exactly: the ramp's arithmetic gave 1 - 2e-16
+        # for a full release, which left that share of the loads on the perimeter.
+        opening.set_release(lam_to if done == total else lam0 + (lam_to - lam0) * done / total)
         O.run(chunk, True)
         if watch is not None:
             watch.raise_if_tripped()

@@ -246,8 +246,8 @@ class StageControl:
         five periods of the domain's fundamental vertical mode (2.6 s).
     stage_equilibrium: criterion after the release to lambda_install (before the bolts).
     final_equilibrium: criterion at lambda = 1, the state that is measured (``settling``:
-        the rock mass's ratio, the wall's speed and the bolts' ratio, within a step budget
-        that every case shares).
+        the rock mass's ratio, the wall's speed and the bolts' ratio, within a budget of
+        simulated time that every case shares).
     record_every_steps (-): steps between records of the release curve.
     """
     damping: float = 0.7

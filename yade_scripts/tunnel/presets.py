@@ -17,7 +17,7 @@ QUICK_GEOMETRY = TunnelGeometry(domain_width_m=80.0, domain_depth_m=80.0,
 QUICK_CONTROL = StageControl(release_time_per_unit_s=8.0,
                              geostatic=EquilibriumCriterion(1e-3, 500, 2000, 40000),
                              stage_equilibrium=EquilibriumCriterion(1e-2, 500, 0, 10000),
-                             final_equilibrium=SettlingCriterion(min_steps=1000, max_steps=20000))
+                             final_equilibrium=SettlingCriterion(min_steps=1000, max_time_s=25.0))
 QUICK_BOLTS = BoltPattern(count=5, length_m=5.0)
 
 

@@ -12,7 +12,7 @@
 The equilibrium criteria are checked on the rock mass (``measure.rock_mass_mask``):
 particles that broke away and fell into the opening are debris, not ground. The final
 state's criterion (``settling``) adds the wall's speed and, once bolts are in, the bolts'
-own balance, within one step budget for every case.
+own balance, within one budget of simulated time for every case.
 The hydrostatic check records the ground reaction curve: the release stops at each of
 ``GRC_LAMBDAS`` and cycles to the stage criterion, and the mean inward displacement there
 is a point (support pressure (1 - lambda) p0, convergence) of the curve.
@@ -130,6 +130,8 @@ def run_case(case: TunnelCase, progress: Progress | None = None, vtk_prefix=None
                                      "final_bolt_unbalanced_ratio": final["bolt_ratio"],
                                      "final_wall_speed_m_per_s": final["wall_speed_m_per_s"],
                                      "final_equilibrium_steps": final["steps"],
+                                     "final_budget_steps": final["budget_steps"],
+                                     "final_time_s": final["time_s"],
                                      "final_history": final["history"],
                                      "perimeter_grains_loosened": [list(x) for x in
                                                                    opening.loosened]}

@@ -60,3 +60,15 @@ def test_a_pressed_grain_keeps_its_loads(fresh_scene):
     assert O.forces.permF(grain)[0] == pytest.approx(0.6 * FORCE[0])
     opening.set_release(1.0)
     assert O.forces.permT(grain).norm() == 0.0
+
+
+def test_a_full_release_ends_at_lambda_one_exactly(fresh_scene):
+    # From 0.3 in 53 steps, 0.3 + 0.7 * 53 / 53 is 1 - 1e-16 in floating point: the ramp
+    # used to stop there and leave that share of the loads on the perimeter.
+    from yade_scripts.tunnel.excavation import release
+    assert 0.3 + (1.0 - 0.3) * 53 / 53 != 1.0
+    O, grain, opening = _scene(fresh_scene, pressed=True)
+    opening.set_release(0.3)
+    release(opening, 1.0, time_per_unit_s=53 * O.dt / 0.7, record_every=10)
+    assert opening.lam == 1.0
+    assert O.forces.permT(grain).norm() == 0.0 and O.forces.permF(grain).norm() == 0.0

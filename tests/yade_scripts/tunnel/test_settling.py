@@ -52,3 +52,19 @@ def test_speed_needs_a_full_window():
 def test_bad_criterion_names_the_parameter(field, value, unit):
     with pytest.raises(ValueError, match=rf"{field} must be > 0 {re.escape(unit)}"):
         SettlingCriterion(**{field: value})
+
+
+def test_the_budget_is_the_same_time_at_any_time_step():
+    # Bolts lower the time step (1.28e-3 to 1.04e-3 s, 2.6e-4 s at interface k_n 9e9):
+    # the budget in time gives each case the same 25 s, in more steps.
+    c = SettlingCriterion()
+    for dt in (1.28e-3, 1.04e-3, 2.59e-4):
+        steps = c.budget_steps(dt)
+        assert c.max_time_s <= steps * dt < c.max_time_s + dt
+    assert c.budget_steps(1e-3) == 25_000
+    # max_steps bounds it.
+    assert SettlingCriterion(max_time_s=25.0, max_steps=1000).budget_steps(1e-3) == 1000
+    with pytest.raises(ValueError, match=r"max_time_s must be > 0 s"):
+        SettlingCriterion(max_time_s=0.0)
+    with pytest.raises(ValueError, match=r"dt_s must be > 0 s"):
+        c.budget_steps(0.0)
