@@ -1522,32 +1522,54 @@ def tunnel_rerun() -> str:
 
 def tunnel_loose_grain_rerun() -> str:
     """Each tunnel case rerun after the loose-grain fix (d18c88e) against the case stored
-    before it (results/tunnel/before_loose_grain_fix.csv: tools/snapshot_cases.py --at
-    bb9239d, the last commit before the fix's results), and the grains the rerun released
-    before lambda = 1 (the fix changes a case only from the first of them)."""
-    import json
-    table = _rerun_against("before_loose_grain_fix.csv", cracks=True)
+    before it, and the grains the rerun released before lambda = 1 (the fix changes a case
+    only from the first of them). Frozen: both sides are snapshots of committed cases
+    (tools/snapshot_cases.py --at REV), before_loose_grain_fix.csv at bb9239d (the last
+    commit before the fix's results) and before_time_budget.csv at 4ec2a64 (the last
+    before the final budget in time, bc543d6, staled them)."""
+    table = _rerun_against("before_loose_grain_fix.csv", after="before_time_budget.csv",
+                           cracks=True)
+    before = pd.read_csv(REPO / "results" / "tunnel" / "before_loose_grain_fix.csv")
+    after = pd.read_csv(REPO / "results" / "tunnel" / "before_time_budget.csv")
+    old_rev = dict(zip(before.case, before.git_revision))
     early = []
-    for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json")):
-        released = json.loads(f.read_text())["stages"]["support_and_release"].get(
-            "perimeter_grains_loosened")
-        if released is not None and not reason_for(f):
-            lams = [lam for _, lam, _ in released if lam < 1.0]
-            early.append(f"{f.stem}: {len(released)} released, {len(lams)} before lambda 1"
-                         + (f" (at {', '.join(f'{x:.3g}' for x in lams)})" if lams else ""))
-    return table + "\n\nGrains released by the reruns (lambda printed to 3 digits; "                  "1 - 2e-16 reads 1):\n\n" + "\n".join(f"- {e}" for e in early)
+    for _, r in after.sort_values("case").iterrows():
+        if pd.isna(r["grains_released"]) or old_rev.get(r["case"]) == r["git_revision"]:
+            continue
+        lams = [] if pd.isna(r["grains_released_before_1"]) else \
+            str(r["grains_released_before_1"]).split(";")
+        early.append(f"{r['case']}: {int(r['grains_released'])} released, {len(lams)} before "
+                     f"lambda 1" + (f" (at {', '.join(lams)})" if lams else ""))
+    return table + "\n\nGrains released by the reruns (lambda printed to 3 digits; " \
+                   "1 - 2e-16 reads 1):\n\n" + "\n".join(f"- {e}" for e in early)
 
 
-def _rerun_against(snapshot: str, cracks: bool = False) -> str:
-    """The up-to-date cases whose revision differs from their row in the snapshot
-    (results/tunnel/<snapshot>), each against it."""
+def tunnel_time_budget_rerun() -> str:
+    """Each tunnel case rerun with the final budget in simulated time (25 s; bc543d6)
+    against the case stored before it (results/tunnel/before_time_budget.csv:
+    tools/snapshot_cases.py --at 4ec2a64), with each side's final stage in simulated
+    seconds. The release curve before lambda = 1 is the same code on both sides; the
+    end of the release (lambda 1 exactly since bc543d6) and the final stage are not."""
+    return _rerun_against("before_time_budget.csv", cracks=True, final_time=True)
+
+
+def _rerun_against(snapshot: str, after: str | None = None, cracks: bool = False,
+                   final_time: bool = False) -> str:
+    """The cases whose revision differs from their row in the snapshot
+    (results/tunnel/<snapshot>), each against it: the up-to-date stored cases, or, given
+    after, the rows of that later snapshot."""
     import json
     before = pd.read_csv(REPO / "results" / "tunnel" / snapshot).set_index("case")
+    if after is None:
+        news = [case_row(json.loads(f.read_text()))
+                for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json"))
+                if f.stem in before.index and not reason_for(f)]
+    else:
+        news = [r for _, r in pd.read_csv(REPO / "results" / "tunnel" / after)
+                .sort_values("case").iterrows() if r["case"] in before.index]
     rows = []
-    for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json")):
-        if f.stem not in before.index or reason_for(f):
-            continue
-        old, new = before.loc[f.stem], case_row(json.loads(f.read_text()))
+    for new in news:
+        old = before.loc[new["case"]]
         if old["git_revision"] == new["git_revision"]:
             continue
 
@@ -1560,16 +1582,19 @@ def _rerun_against(snapshot: str, cracks: bool = False) -> str:
         def model(r):
             m = r["bolt_model"]  # the snapshot's CSV reads "" as NaN
             return m if isinstance(m, str) and m else "-"
-        rows.append(f"{f.stem} | {model(old)} / {model(new)} | "
+        rows.append(f"{new['case']} | {model(old)} / {model(new)} | "
                     f"{pair('crown_at_0.6_m')} | {pair('crown_at_0.9_m')} | "
-                    f"{pair('crown_at_1_m')} | {pair('max_wall_inward_m', 1.0, '.2f')} | "
+                    f"{pair('crown_at_1_m')} | "
+                    + (f"{pair('final_stage_s', 1.0, '.1f')} | " if final_time else "")
+                    + f"{pair('max_wall_inward_m', 1.0, '.2f')} | "
                     f"{state(old)} / {state(new)} | {pair('max_bolt_force_N', 1e-3)} | "
                     + (f"{pair('cracks', 1.0)} | " if cracks else "")
                     + f"{str(old['git_revision'])[:7]} / {str(new['git_revision'])[:7]}")
     if not rows:
         return "(no case rerun yet)"
     return _table("case | bolt model, before / rerun | crown at lambda 0.6 (mm) | at 0.9 | at 1 | "
-                  "final wall max (m) | final state | largest bolt force (kN, slab) | "
+                  + ("final stage (s) | " if final_time else "")
+                  + "final wall max (m) | final state | largest bolt force (kN, slab) | "
                   + ("cracks | " if cracks else "") + "revision", rows)
 
 
@@ -1632,7 +1657,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "table1_pullout_fit": table1_pullout_fit,
           "table1_pullout_trends": table1_pullout_trends, "tunnel_reduced_probes": tunnel_reduced_probes,
           "result_status": result_status,
-          "tunnel_rerun": tunnel_rerun, "tunnel_loose_grain_rerun": tunnel_loose_grain_rerun}
+          "tunnel_rerun": tunnel_rerun, "tunnel_loose_grain_rerun": tunnel_loose_grain_rerun,
+          "tunnel_time_budget_rerun": tunnel_time_budget_rerun}
 DOCUMENTS = ("README.md", "results/calibration/README.md", "results/tunnel/README.md")
 
 

@@ -26,6 +26,7 @@ def case_row(data: dict) -> dict:
     w = case_wall(data)
     final = data["stages"]["support_and_release"]
     s = data["summary"]
+    released = final.get("perimeter_grains_loosened")   # [id, lambda, step]; since d18c88e
     return {"case": data["name"], "git_revision": data.get("git_revision"),
             "bolt_model": bolt_model(data),
             **{f"crown_at_{lam:g}_m": release_at(data, lam)["crown_inward_m"]
@@ -36,6 +37,13 @@ def case_row(data: dict) -> dict:
             "final_wall_speed_m_per_s": final.get("final_wall_speed_m_per_s", float("nan")),
             "max_bolt_force_N": s.get("max_bolt_force_N"),
             "fallen_particles": s.get("fallen_particles"), "cracks": s.get("cracks"),
+            # Simulated time of the final stage (s): the budget is in time since bc543d6,
+            # it was 20,000 steps before, at each case's time step.
+            "final_stage_s": final.get("final_time_s", final["final_equilibrium_steps"]
+                                       * data["stages"]["total"]["dt_s"]),
+            "grains_released": (len(released) if released is not None else None),
+            "grains_released_before_1": (";".join(f"{lam:.3g}" for _, lam, _ in released
+                                                  if lam < 1.0) if released else ""),
             "wall_s": data["stages"]["total"]["wall_s"]}
 
 

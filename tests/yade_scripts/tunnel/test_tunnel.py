@@ -25,7 +25,11 @@ GEOMETRY, CONTROL, BOLTS = dataclasses.replace(QUICK_GEOMETRY, seed=2), QUICK_CO
 # and 2 (bolt_action_probe.csv); and at zero support the brittle ring does not come to
 # rest (as on the full scene). A third, the release's monotonic mean, failed at seed 1
 # only, where two sidewall grains detach in the first release and the mean counts them
-# (reduced_collapse_probe.csv).
+# (reduced_collapse_probe.csv). The numbers in the reasons are these fixtures' own, run
+# on 2026-12-24 at bc543d6 (bolted crown 0.1058 m; 0.1055 m at 165cb62, so the final
+# budget in time did not move it; the reason's earlier 0.099 m was bolt_action_probe's
+# run at ad6ee30, not this module's). Both cases settle within the budget (3,000 and
+# 3,500 steps), so the budget in time changes none of their final states either.
 GROUND_V2 = "reduced scene on the ground built in process (GROUND_VERSION 2): "
 
 
@@ -113,7 +117,7 @@ def test_bolts_end_in_static_equilibrium(bolted):
 
 
 @pytest.mark.xfail(strict=True, reason=GROUND_V2 + "at lambda = 1 the bolted crown reads "
-                   "0.099 m against the unsupported 0.089 m (+11%): the rigid bolt's push across "
+                   "0.106 m against the unsupported 0.089 m (+19%): the rigid bolt's push across "
                    "its axis (bolt_action_probe.csv; the bonded chain lowers it by 12%)")
 def test_bolting_reduces_the_crown_displacement(unsupported, bolted):
     """Both follow the same path up to the installation; at the end of the release
@@ -131,7 +135,7 @@ def test_bolting_reduces_the_crown_displacement(unsupported, bolted):
 
 
 @pytest.mark.xfail(strict=True, reason=GROUND_V2 + "the DEM convergence at full release "
-                   "is 0.095 m against the closed form's 0.046 m (2.05; the goal is 0.7-1.3): at "
+                   "is 0.094 m against the closed form's 0.046 m (2.04; the goal is 0.7-1.3): at "
                    "zero support the brittle ring does not come to rest (seed 1: 0.032 m, 0.70)")
 def test_reduced_closed_form_case_lands_near_the_analytic_convergence():
     """Hydrostatic p0 = 0.6 MPa, no gravity: the DEM convergence at full release within
