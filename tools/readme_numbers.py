@@ -726,10 +726,12 @@ def tunnel_shared_runs() -> str:
 
 
 def tunnel_final_budget() -> str:
-    """Why final states are not comparable: the final stage is a budget of steps, so its
-    time is steps x dt, and dt falls with the bolts and the interface's normal stiffness.
-    Per support and interface kn, over the cases forked from shared grounds: dt (s), the
-    release's steps (set in seconds: release_time_s / dt) and the final stage's time (s)."""
+    """The final stage's simulated time per budget rule, support and interface kn, over the
+    cases forked from shared grounds: dt (s), the release's steps (set in seconds:
+    release_time_s / dt) and the final stage's time (s). Until bc543d6 the budget was
+    20,000 steps, so its time was 20,000 x dt, and dt falls with the bolts and the
+    interface's normal stiffness; since then it is 25 s of simulated time (a case that
+    records final_budget_steps)."""
     groups = {}
     for path in (REPO / "results/tunnel/cases").glob("*.json"):
         d = _case(path.stem)
@@ -740,16 +742,18 @@ def tunnel_final_budget() -> str:
         dt_s = d["stages"]["total"]["dt_s"]
         support = d["row"]["support"]
         kn = float(d["row"]["kn"]) if support == "bolts" else None
-        groups.setdefault((support, kn), []).append(
-            (dt_s, stage["steps"] - final, final * dt_s))
+        rule = "in time" if "final_budget_steps" in stage else "20,000 steps"
+        groups.setdefault((rule, support, kn), []).append(
+            (dt_s, stage["steps"] - final, stage.get("final_time_s", final * dt_s)))
     rows = []
-    for (support, kn), v in sorted(groups.items(), key=lambda g: (g[0][0], g[0][1] or 0)):
+    for (rule, support, kn), v in sorted(groups.items(),
+                                         key=lambda g: (g[0][0], g[0][1], g[0][2] or 0)):
         dt_s, release, budget = (np.array(c) for c in zip(*v))
-        rows.append(f"{support} | {'-' if kn is None else f'{kn:g}'} | {len(v)} | "
+        rows.append(f"{rule} | {support} | {'-' if kn is None else f'{kn:g}'} | {len(v)} | "
                     f"{dt_s.min():.3g} - {dt_s.max():.3g} | {np.median(release):.0f} | "
                     f"{budget.min():.1f} - {budget.max():.1f}")
-    return _table("support | interface kn (N/m^3) | cases | dt (s) | release steps, median | "
-                  "final stage (s; up to the budget, less where a case settled)", rows)
+    return _table("budget | support | interface kn (N/m^3) | cases | dt (s) | release steps, "
+                  "median | final stage (s; up to the budget, less where a case settled)", rows)
 
 
 def tunnel_grounds() -> str:
