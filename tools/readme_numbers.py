@@ -1554,7 +1554,43 @@ def tunnel_time_budget_rerun() -> str:
     tools/snapshot_cases.py --at 4ec2a64), with each side's final stage in simulated
     seconds. The release curve before lambda = 1 is the same code on both sides; the
     end of the release (lambda 1 exactly since bc543d6) and the final stage are not."""
-    return _rerun_against("before_time_budget.csv", cracks=True, final_time=True)
+    table = _rerun_against("before_time_budget.csv", cracks=True, final_time=True)
+    if table.startswith("(no case"):
+        return table
+    lines = [f"- {case}: {how}" for case, how in _release_curves_against("4ec2a64")]
+    return (table + "\n\nRelease curve (every record: lambda, crown, mean, step) against the "
+            "case at 4ec2a64:\n\n" + "\n".join(lines))
+
+
+def _release_curves_against(revision: str) -> list:
+    """[(case, 'identical' or where it first differs)] for each up-to-date case that is
+    not the one committed at revision, its release curve against that one's."""
+    import json
+    import subprocess
+    out = []
+    for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json")):
+        if reason_for(f):
+            continue
+        rel = f.relative_to(REPO).as_posix()
+        shown = subprocess.run(["git", "show", f"{revision}:{rel}"], cwd=REPO,
+                               capture_output=True, text=True)
+        if shown.returncode != 0:
+            continue
+        old, new = json.loads(shown.stdout), json.loads(f.read_text())
+        if old.get("git_revision") == new.get("git_revision"):
+            continue
+        a, b = old["release_curve"], new["release_curve"]
+        first = next((k for k, (x, y) in enumerate(zip(a, b)) if x != y), None)
+        if first is None and len(a) == len(b):
+            out.append((f.stem, f"identical ({len(a)} records)"))
+        elif first is None:
+            out.append((f.stem, f"{len(a)} / {len(b)} records, the shared ones identical"))
+        else:
+            x, y = a[first], b[first]
+            out.append((f.stem, f"identical to record {first} of {len(a)}; from lambda "
+                                f"{x['lambda']:.17g} / {y['lambda']:.17g}, crown "
+                                f"{1e3 * x['crown_inward_m']:.3f} / {1e3 * y['crown_inward_m']:.3f} mm"))
+    return out
 
 
 def _rerun_against(snapshot: str, after: str | None = None, cracks: bool = False,
