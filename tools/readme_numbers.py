@@ -25,7 +25,7 @@ sys.path.insert(0, str(REPO))
 from yade_scripts.bolts.methods import BoltMethod  # noqa: E402
 
 sys.path.insert(0, str(REPO / "tools"))
-from snapshot_cases import case_row  # noqa: E402
+from snapshot_cases import case_row, committed_cases  # noqa: E402
 from yade_scripts.tunnel.readings import bolt_model  # noqa: E402
 from yade_scripts.tunnel.readings import release_at as _release_at  # noqa: E402
 from stale import reason_for  # noqa: E402
@@ -1557,26 +1557,27 @@ def tunnel_time_budget_rerun() -> str:
     table = _rerun_against("before_time_budget.csv", cracks=True, final_time=True)
     if table.startswith("(no case"):
         return table
-    lines = [f"- {case}: {how}" for case, how in _release_curves_against("4ec2a64")]
+    lines = [f"- {case}: {how}" for case, how in _release_curves_against(BEFORE_TIME_BUDGET)]
     return (table + "\n\nRelease curve (every record: lambda, crown, mean, step) against the "
-            "case at 4ec2a64:\n\n" + "\n".join(lines))
+            f"case at {BEFORE_TIME_BUDGET}:\n\n" + "\n".join(lines))
+
+
+BEFORE_TIME_BUDGET = "4ec2a64"
+"""The last commit before the final budget in time staled the tunnel cases: the revision
+of results/tunnel/before_time_budget.csv (tools/snapshot_cases.py --at)."""
 
 
 def _release_curves_against(revision: str) -> list:
     """[(case, 'identical' or where it first differs)] for each up-to-date case that is
     not the one committed at revision, its release curve against that one's."""
     import json
-    import subprocess
+    committed = {d["name"]: d for d in committed_cases(revision)}
     out = []
     for f in sorted((REPO / "results" / "tunnel" / "cases").glob("*.json")):
-        if reason_for(f):
+        old = committed.get(f.stem)
+        if old is None or reason_for(f):
             continue
-        rel = f.relative_to(REPO).as_posix()
-        shown = subprocess.run(["git", "show", f"{revision}:{rel}"], cwd=REPO,
-                               capture_output=True, text=True)
-        if shown.returncode != 0:
-            continue
-        old, new = json.loads(shown.stdout), json.loads(f.read_text())
+        new = json.loads(f.read_text())
         if old.get("git_revision") == new.get("git_revision"):
             continue
         a, b = old["release_curve"], new["release_curve"]

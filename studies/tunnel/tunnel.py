@@ -38,8 +38,8 @@ Method.
   budget for every case, yade_scripts/tunnel/settling.py): the rock mass's
   unbalanced-force ratio below 1e-3, the wall's speed (sector medians every 15 deg,
   detached grains left out, over 2.5 s) below 0.5 mm/s, and the bolts' ratio below
-  1e-3; a case that has not settled after 25 s of simulated time (19,500 steps
-  unsupported, 24,000 bolted: the budget is in time, so the bolts' smaller time step
+  1e-3; a case that has not settled after 25 s of simulated time (about 19,600
+  steps unsupported, 24,100 bolted: the budget is in time, so the bolts' smaller time step
   does not cut it) is measured there and reported as still moving, with its wall speed.
 Measured: inward displacement of the perimeter particles against angle (max, mean,
   crown, sidewalls), deformation pattern, cracks (tensile and shear), axial force and

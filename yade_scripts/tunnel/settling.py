@@ -67,7 +67,8 @@ class SettlingCriterion:
         require_at_least("max_steps", self.max_steps, 1, "(steps)")
 
     def budget_steps(self, dt_s: float) -> int:
-        """The budget's steps at time step dt_s (s): max_time_s, at most max_steps."""
+        """The budget's steps at time step dt_s (s): max_time_s, at most max_steps. (The
+        1e-9 keeps a ratio such as 25 / 1e-3 = 25000.000000000004 from adding a step.)"""
         require_positive("dt_s", dt_s, "s")
         return min(self.max_steps, max(1, math.ceil(self.max_time_s / dt_s - 1e-9)))
 
