@@ -1588,9 +1588,12 @@ def _release_curves_against(revision: str) -> list:
             out.append((f.stem, f"{len(a)} / {len(b)} records, the shared ones identical"))
         else:
             x, y = a[first], b[first]
-            out.append((f.stem, f"identical to record {first} of {len(a)}; from lambda "
-                                f"{x['lambda']:.17g} / {y['lambda']:.17g}, crown "
-                                f"{1e3 * x['crown_inward_m']:.3f} / {1e3 * y['crown_inward_m']:.3f} mm"))
+            ground = (" (the predecessor's ground was reloaded)"
+                      if "loaded_from" in (old.get("ground") or {}) else "")
+            out.append((f.stem, f"the first {first} of {len(a)} records identical; from "
+                                f"lambda {x['lambda']:.17g} / {y['lambda']:.17g}, crown "
+                                f"{1e3 * x['crown_inward_m']:.3f} / "
+                                f"{1e3 * y['crown_inward_m']:.3f} mm{ground}"))
     return out
 
 
