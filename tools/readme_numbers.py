@@ -404,12 +404,17 @@ _TREND_REPORT = None
 LAMBDAS = (0.6, 0.9, 1.0)
 
 
-def _resolution_runs(trends: "pd.DataFrame") -> "pd.DataFrame":
-    """What one case resolves: the rigid-bolt rows of release_trends.csv of the basic case
-    of seed 1 and its bolt-mass variants that have a reference (so a built ground's), runs
-    that differ by nothing the crown should feel."""
-    t = trends[(trends.bolt_model == "rigid") & (trends.study == "bolt_mass")
-               & (trends.seed == 1)]
+def _resolution_runs(trends: "pd.DataFrame", floor: bool = True) -> "pd.DataFrame":
+    """What one case resolves: the rows of release_trends.csv that trend_report.py marks as
+    the noise floor's (``floor_run``: the basic case of seed 1 and its bolt mass x0.99 and
+    x1.01 on a built ground, runs that differ by nothing the crown should feel) and that
+    have a reference. floor=False: every bolt-mass run of seed 1 instead (x1/4 to x4, the
+    mass scaling's range)."""
+    if floor:
+        t = trends[trends.floor_run.astype(bool)]
+    else:
+        t = trends[(trends.bolt_model == "rigid") & (trends.study == "bolt_mass")
+                   & (trends.seed == 1) & (trends.ground == "built")]
     return t.dropna(subset=[f"crown_change_at_{x:g}" for x in LAMBDAS])
 
 
@@ -423,12 +428,18 @@ def tunnel_trends() -> str:
     lams = LAMBDAS
     noise = _resolution_runs(t)
     if len(noise) > 1:
-        resolution = (f"Resolution: the basic case of seed 1 and its {len(noise) - 1} bolt-mass "
-                      "variants at lambda 0.6 / 0.9 / 1 span "
-                      + " / ".join(f"{100 * noise[f'crown_change_at_{x:g}'].min():+.1f} to "
-                                   f"{100 * noise[f'crown_change_at_{x:g}'].max():+.1f}%"
-                                   for x in lams)
-                      + " against the unsupported case.")
+        def span(runs):
+            return " / ".join(f"{100 * runs[f'crown_change_at_{x:g}'].min():+.1f} to "
+                              f"{100 * runs[f'crown_change_at_{x:g}'].max():+.1f}%"
+                              for x in lams)
+        mass = _resolution_runs(t, floor=False)
+        resolution = ("Resolution: the basic case of seed 1 and its bolt mass "
+                      + ", ".join(f"x{v:g}" for v in sorted(noise.value) if v != 1.0)
+                      + f" at lambda 0.6 / 0.9 / 1 span {span(noise)} against the "
+                      "unsupported case"
+                      + (f"; with the mass scaling's range (x{mass.value.min():g} to "
+                         f"x{mass.value.max():g}) {span(mass)}." if len(mass) > len(noise)
+                         else "."))
     else:
         resolution = ("Resolution: not measured on a built ground yet (the bolt-mass variants "
                       "of the basic case, what one case resolves, ran on reloaded grounds, and "
@@ -517,8 +528,8 @@ def tunnel_built_effects() -> str:
                          + f" (mean {e['mean']:+.1f}; {e['beyond']} of {len(e['diffs'])})")
         out.append(f"{r['study']} | {r['value']:g} | {', '.join(map(str, r['seeds']))} | "
                    + " | ".join(cells))
-    return ("What one case resolves (the range of the basic case of seed 1 and its bolt-mass "
-            "variants): " + " / ".join(f"{band[x]:.1f}" for x in LAMBDAS)
+    return ("What one case resolves (the range of the basic case of seed 1 and its bolt mass "
+            "x0.99 and x1.01): " + " / ".join(f"{band[x]:.1f}" for x in LAMBDAS)
             + " points at lambda 0.6 / 0.9 / 1.\n\n"
             + _table("study | value | seeds | lambda 0.6: minus the basic case, points, seed by "
                      "seed (mean; how many beyond the band with its sign) | 0.9 | 1", out))

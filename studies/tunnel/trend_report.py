@@ -22,14 +22,19 @@ case's process, or (before 2026-12-24) a saved ground reloaded without CPM's con
 reloaded ones stay in the CSV, labelled. The bolt
 model is each case's own record: rigid (the rerun's model) drawn filled, bonded (cases
 from before the twelfth session's rerun, `tools/stale.py` calls them stale) hollow. What
-one case can resolve: the basic case of seed 1 and its four bolt-mass variants (x1/4,
-x0.99, x1.01, x4; bolt_mass.table), five runs that differ by nothing the crown should
-feel; their range at each lambda is drawn as a grey band.
+one case can resolve: the basic case of seed 1 and its bolt mass x0.99 and x1.01
+(bolt_mass.table), three runs that differ by nothing the crown should feel (the CSV's
+`floor_run`); their range at each lambda is drawn as a grey band. The mass scaling's
+own range (x1/4 to x4 of the bolt's mass, a choice of the method, which on the built
+ground moves the crown by up to 7%: results/tunnel/README.md, `tunnel_means`) is drawn
+as a hatched band: an effect inside it is within what the method's mass scaling alone
+can change.
 
 Run:  /usr/bin/python3 studies/tunnel/trend_report.py     (seconds; no YADE)
 Writes results/tunnel/release_trends_lambda0.6.png, _lambda0.9.png and _lambda1.png,
 release_trends.csv (study, case, value, seed, bolt_model, ground (built or reloaded), git_revision, crown_at_<lambda>_m, unsupported_crown_at_<lambda>_m,
-crown_change_at_<lambda>: fraction, final_settled, wall_max_m) and
+crown_change_at_<lambda>: fraction, final_settled, wall_max_m, floor_run: a run of the noise
+floor, FLOOR_MASS_FACTORS) and
 release_trends_provenance.json; release_pause_effect.csv: each unsupported case of lambda_install.table against
 the one paused at 0.3 on the same ground (the place of the pause alone, same columns).
 """
@@ -65,6 +70,9 @@ STUDIES = (("length", "length_m", "bolt length (m)"), ("number", "n_bolts", "num
            ("shear_stiffness", "ks", "interface shear stiffness (N/m^3)"),
            ("lambda_install", "lambda_install", "lambda at installation (-)"))
 NOISE_TABLE = "bolt_mass"
+FLOOR_MASS_FACTORS = (0.99, 1.0, 1.01)
+"""The bolt-mass runs of the noise floor: a 1% change of the bolt's mass, which the crown
+should not feel (x1/4 and x4 measurably reach it, so they are the mass scaling's range)."""
 SEED_MARKERS = {1: "o", 2: "s", 3: "^"}
 
 
@@ -113,6 +121,10 @@ def readings() -> pd.DataFrame:
                 continue
             rec = reading(name, r, data, refs.get((ground_kind(data), reference_key(r))))
             rec["value"] = float(r[column])
+            rec["floor_run"] = bool(
+                name == NOISE_TABLE and rec["seed"] == 1 and rec["bolt_model"] == "rigid"
+                and rec["ground"] == "built"
+                and any(abs(rec["value"] - f) < 1e-9 for f in FLOOR_MASS_FACTORS))
             records.append(rec)
     return pd.DataFrame(records)
 
@@ -136,7 +148,8 @@ def draw(t: pd.DataFrame, lam: float):
     """The built grounds' cases only (those on reloaded grounds stay in the CSV)."""
     t = t[t.ground == "built"]
     col = f"crown_change_at_{lam:g}"
-    noise = t[(t.study == NOISE_TABLE) & (t.seed == 1) & (t.bolt_model == "rigid")][col] * 100
+    noise = t[t.floor_run][col] * 100
+    mass = t[(t.study == NOISE_TABLE) & (t.seed == 1) & (t.bolt_model == "rigid")][col] * 100
     fig, axes = plt.subplots(2, 4, figsize=(18, 8.5))
     for ax, (name, _, label) in zip(axes.flat, STUDIES):
         sub = t[t.study == name]
@@ -149,6 +162,9 @@ def draw(t: pd.DataFrame, lam: float):
         ax.plot(line.value, 100 * line[col], "-", color="C0", lw=1)
         if len(noise) and name != "overburden":
             ax.axhspan(noise.min(), noise.max(), color="0.85", zorder=0)
+        if len(mass) > len(noise) and name != "overburden":
+            ax.axhspan(mass.min(), mass.max(), fill=False, hatch="//", ec="0.7", lw=0,
+                       zorder=0)
         if name in ("normal_stiffness", "shear_stiffness"):
             ax.set_xscale("log")
         ax.set_xlabel(label)
@@ -159,9 +175,12 @@ def draw(t: pd.DataFrame, lam: float):
     info = axes.flat[-1]
     info.axis("off")
     band = (f"Grey band: the basic case of seed 1 and its\n"
-            "bolt-mass variants (x1/4, x0.99, x1.01, x4),\n"
-            f"range at lambda {lam:g}: what one case can resolve\n"
-            f"({noise.min():+.1f} to {noise.max():+.1f}%; n = {len(noise)}).\n\n"
+            "bolt mass x0.99 and x1.01, range at\n"
+            f"lambda {lam:g}: what one case can resolve\n"
+            f"({noise.min():+.1f} to {noise.max():+.1f}%; n = {len(noise)}).\n"
+            + (f"Hatched: bolt mass x1/4 to x4, the mass\n"
+               f"scaling's range ({mass.min():+.1f} to {mass.max():+.1f}%).\n\n"
+               if len(mass) > len(noise) else "\n")
             if len(noise) > 1 else
             "No grey band: the bolt-mass variants (what one\n"
             "case can resolve) have not run on built grounds.\n\n")
