@@ -12,17 +12,19 @@ readme_numbers = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(readme_numbers)
 
 
-def _row(study, case, seed, value, changes, ground="built", bolt_model="rigid"):
+def _row(study, case, seed, value, changes, ground="built", bolt_model="rigid", floor=False):
     return dict(study=study, case=case, seed=seed, value=value, ground=ground,
-                bolt_model=bolt_model, **{f"crown_change_at_{x:g}": c
+                bolt_model=bolt_model, floor_run=floor, **{f"crown_change_at_{x:g}": c
                                           for x, c in zip((0.6, 0.9, 1.0), changes)})
 
 
 def test_effects_are_seed_by_seed_differences_from_the_basic_case():
     rows = [
         # what one case resolves: range 0.01 (1 point) at every lambda
-        _row("bolt_mass", "basic_s1", 1, 1.0, (-0.10, -0.20, -0.30)),
-        _row("bolt_mass", "mass_s1", 1, 0.99, (-0.11, -0.21, -0.31)),
+        _row("bolt_mass", "basic_s1", 1, 1.0, (-0.10, -0.20, -0.30), floor=True),
+        _row("bolt_mass", "mass_s1", 1, 0.99, (-0.11, -0.21, -0.31), floor=True),
+        # the mass scaling's range (x4) is an effect, not the floor: it widens no band
+        _row("bolt_mass", "mass4_s1", 1, 4.0, (-0.20, -0.40, -0.50)),
         _row("length", "basic_s2", 2, 8.0, (-0.05, -0.05, -0.05)),
         # seed 1: 3 points lower at 0.6; seed 2: 2 points higher (against the mean's sign)
         _row("length", "L14_s1", 1, 14.0, (-0.13, -0.20, -0.30)),
@@ -44,7 +46,8 @@ def test_effects_are_seed_by_seed_differences_from_the_basic_case():
 
 
 def test_without_two_resolution_runs_there_is_no_band():
-    rows = [_row("bolt_mass", "basic_s1", 1, 1.0, (-0.1, -0.2, -0.3))]
+    rows = [_row("bolt_mass", "basic_s1", 1, 1.0, (-0.1, -0.2, -0.3), floor=True),
+            _row("bolt_mass", "mass4_s1", 1, 4.0, (-0.2, -0.4, -0.5))]
     band, effects = readme_numbers.effects_against_basic(
         pd.DataFrame(rows), lambda seed: f"basic_s{seed}", lambda case: False)
     assert band is None and effects == []
