@@ -408,13 +408,9 @@ def _resolution_runs(trends: "pd.DataFrame", floor: bool = True) -> "pd.DataFram
     """What one case resolves: the rows of release_trends.csv that trend_report.py marks as
     the noise floor's (``floor_run``: the basic case of seed 1 and its bolt mass x0.99 and
     x1.01 on a built ground, runs that differ by nothing the crown should feel) and that
-    have a reference. floor=False: every bolt-mass run of seed 1 instead (x1/4 to x4, the
-    mass scaling's range)."""
-    if floor:
-        t = trends[trends.floor_run.astype(bool)]
-    else:
-        t = trends[(trends.bolt_model == "rigid") & (trends.study == "bolt_mass")
-                   & (trends.seed == 1) & (trends.ground == "built")]
+    have a reference. floor=False: its ``mass_scaling_run`` rows instead (every bolt-mass
+    run of seed 1 on a built ground, x1/4 to x4: the mass scaling's range)."""
+    t = trends[trends["floor_run" if floor else "mass_scaling_run"].astype(bool)]
     return t.dropna(subset=[f"crown_change_at_{x:g}" for x in LAMBDAS])
 
 

@@ -24,8 +24,9 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "tools"))
 
-from yade_scripts.common.provenance import stale_reason  # noqa: E402
+from stale import reason_for  # noqa: E402  (tools/stale.py's word, as make's)
 from yade_scripts.tunnel import study  # noqa: E402
 
 TABLES = REPO / "studies" / "tunnel"
@@ -72,7 +73,7 @@ def selected(argv: list) -> list:
                 if "loaded_from" in json.dumps(json.loads(Path(f).read_text()).get("ground"))]
     if argv == ["--stale"]:
         named = table_lines()
-        return [Path(f).stem for f in cases if Path(f).stem in named and stale_reason(f)]
+        return [Path(f).stem for f in cases if Path(f).stem in named and reason_for(Path(f))]
     if not argv or any(a.startswith("--") for a in argv):
         raise SystemExit(__doc__)
     return argv

@@ -33,8 +33,9 @@ can change.
 Run:  /usr/bin/python3 studies/tunnel/trend_report.py     (seconds; no YADE)
 Writes results/tunnel/release_trends_lambda0.6.png, _lambda0.9.png and _lambda1.png,
 release_trends.csv (study, case, value, seed, bolt_model, ground (built or reloaded), git_revision, crown_at_<lambda>_m, unsupported_crown_at_<lambda>_m,
-crown_change_at_<lambda>: fraction, final_settled, wall_max_m, floor_run: a run of the noise
-floor, FLOOR_MASS_FACTORS) and
+crown_change_at_<lambda>: fraction, final_settled, wall_max_m, mass_scaling_run: a
+bolt-mass run of seed 1 on a built ground, floor_run: one of them in FLOOR_MASS_FACTORS,
+the noise floor) and
 release_trends_provenance.json; release_pause_effect.csv: each unsupported case of lambda_install.table against
 the one paused at 0.3 on the same ground (the place of the pause alone, same columns).
 """
@@ -121,10 +122,11 @@ def readings() -> pd.DataFrame:
                 continue
             rec = reading(name, r, data, refs.get((ground_kind(data), reference_key(r))))
             rec["value"] = float(r[column])
-            rec["floor_run"] = bool(
+            rec["mass_scaling_run"] = bool(
                 name == NOISE_TABLE and rec["seed"] == 1 and rec["bolt_model"] == "rigid"
-                and rec["ground"] == "built"
-                and any(abs(rec["value"] - f) < 1e-9 for f in FLOOR_MASS_FACTORS))
+                and rec["ground"] == "built")
+            rec["floor_run"] = rec["mass_scaling_run"] and any(
+                abs(rec["value"] - f) < 1e-9 for f in FLOOR_MASS_FACTORS)
             records.append(rec)
     return pd.DataFrame(records)
 
@@ -149,7 +151,7 @@ def draw(t: pd.DataFrame, lam: float):
     t = t[t.ground == "built"]
     col = f"crown_change_at_{lam:g}"
     noise = t[t.floor_run][col] * 100
-    mass = t[(t.study == NOISE_TABLE) & (t.seed == 1) & (t.bolt_model == "rigid")][col] * 100
+    mass = t[t.mass_scaling_run][col] * 100
     fig, axes = plt.subplots(2, 4, figsize=(18, 8.5))
     for ax, (name, _, label) in zip(axes.flat, STUDIES):
         sub = t[t.study == name]

@@ -14,7 +14,8 @@ spec.loader.exec_module(readme_numbers)
 
 def _row(study, case, seed, value, changes, ground="built", bolt_model="rigid", floor=False):
     return dict(study=study, case=case, seed=seed, value=value, ground=ground,
-                bolt_model=bolt_model, floor_run=floor, **{f"crown_change_at_{x:g}": c
+                bolt_model=bolt_model, floor_run=floor,
+                mass_scaling_run=study == "bolt_mass", **{f"crown_change_at_{x:g}": c
                                           for x, c in zip((0.6, 0.9, 1.0), changes)})
 
 
