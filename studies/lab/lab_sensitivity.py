@@ -15,6 +15,7 @@ or studies/lab/shear.py, shown on every panel.
 Run one table in parallel (2 jobs):  yade-batch -j2 studies/lab/pullout_sensitivity.table \
     studies/lab/lab_sensitivity.py
 or every missing case in turn:        yade-double -n -j1 -x studies/lab/lab_sensitivity.py run pullout
+(add --rerun to rerun the stored cases too)
 then collect:                         yade-double -n -j1 -x studies/lab/lab_sensitivity.py collect
 Outputs: results/<test>/sensitivity/<parameter>=<value>.{json,csv} (runs),
 results/<test>/sensitivity.csv and sensitivity.png; the runs' rows join summary.csv.
@@ -69,6 +70,22 @@ def collect():
             lab_report.write_summary(test, rows)
 
 
+def run_arguments(argv: list) -> tuple:
+    """(tests, rerun) of `run [TEST...] [--rerun]`: no test named means every test; an
+    unknown test or flag is an error before any case runs."""
+    flags = [a for a in argv if a.startswith("--")]
+    unknown_flags = sorted(set(flags) - {"--rerun"})
+    if unknown_flags:
+        raise SystemExit(f"lab_sensitivity run: unknown option(s) {unknown_flags}; "
+                         "the one option is --rerun (rerun stored cases too)")
+    tests = [a for a in argv if not a.startswith("--")] or list(lab_study.TESTS)
+    unknown = sorted(set(tests) - set(lab_study.TESTS))
+    if unknown:
+        raise SystemExit(f"lab_sensitivity run: unknown test(s) {unknown}; "
+                         f"tests are {list(lab_study.TESTS)}")
+    return tests, "--rerun" in flags
+
+
 def main(argv):
     from yade import utils
     if utils.runningInBatch():
@@ -78,12 +95,13 @@ def main(argv):
         run_row(p.test, p.parameter, str(p.value))
         return
     if argv and argv[0] == "run":
-        for test in argv[1:] or lab_study.TESTS:
+        tests, rerun = run_arguments(argv[1:])
+        for test in tests:
             base = lab_study.base_case(test)
             for row in table_rows(test):
                 v = resolve(base, row["parameter"], row["value"])
                 done = lab_report.sensitivity_dir(test) / f"{row['parameter']}={v:.4g}.json"
-                if not done.exists() or "--rerun" in argv:
+                if not done.exists() or rerun:
                     run_row(test, row["parameter"], row["value"])
     collect()
 

@@ -237,3 +237,21 @@ def test_lab_ablation_counts_a_change_beyond_the_time_step_noise_only(lab_ablati
     assert not t.loc[("pullout", "none"), "measurable"]
     with pytest.raises(ValueError, match="correction off must be one of"):
         lab_ablation.variant_case("shear", "no_such_correction")
+
+
+@pytest.fixture(scope="module")
+def lab_sensitivity(load_study):
+    return load_study("studies/lab/lab_sensitivity.py")
+
+
+def test_lab_sensitivity_rerun_flag_is_not_read_as_a_test(lab_sensitivity):
+    # `run shear --rerun` once passed "--rerun" to base_case as a test name.
+    assert lab_sensitivity.run_arguments(["shear", "--rerun"]) == (["shear"], True)
+    assert lab_sensitivity.run_arguments(["--rerun"]) == (["pullout", "shear"], True)
+    assert lab_sensitivity.run_arguments([]) == (["pullout", "shear"], False)
+
+
+@pytest.mark.parametrize("argv", [["tension"], ["shear", "--redo"]])
+def test_lab_sensitivity_unknown_test_or_option_stops_before_any_run(lab_sensitivity, argv):
+    with pytest.raises(SystemExit, match="unknown"):
+        lab_sensitivity.run_arguments(argv)
