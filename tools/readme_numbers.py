@@ -1494,33 +1494,39 @@ def tunnel_reduced_probes() -> str:
 def step_ground_probe() -> str:
     """The basic case (seed 1) at each time step on each ground
     (results/tunnel/step_ground_probe.csv): crown and perimeter mean along the release
-    against the study's case (step and ground at 0.5)."""
+    against the study's case (step and ground at 0.5), and how long each ground settled
+    (its geostatic steps times its time step, from the case's own record)."""
     import json
     t = pd.read_csv(REPO / "results" / "tunnel" / "step_ground_probe.csv")
 
-    def ground_kind(case: str) -> str:
+    def record(case: str) -> dict:
         for d in ("step_ground_probe", "cases"):
             f = REPO / "results" / "tunnel" / d / f"{case}.json"
             if f.exists():
-                return _ground_kind(json.loads(f.read_text()))
-        return "?"
-    kinds = {c: ground_kind(c) for c in t.case}
+                return json.loads(f.read_text())
+        return {}
+    records = {c: record(c) for c in t.case}
+    kinds = {c: _ground_kind(rec) if rec else "?" for c, rec in records.items()}
     reference = kinds.get(t[(t.step_safety == 0.5) & (t.ground_safety == 0.5)].case.iloc[0])
     rows = []
     for _, r in t.sort_values(["ground_safety", "step_safety"], ascending=False).iterrows():
         comparable = kinds[r["case"]] == reference
         cells = [f"{1e3 * r[f'crown_inward_at_{lam}_m']:.0f} "
                  + (f"({_pct(r[f'crown_inward_change_at_{lam}'])})" if comparable else "(-)")
-                 for lam in ("0.6", "0.9", "1")]
+                 for lam in ("0.1", "0.6", "0.9", "1")]
         means = [_pct(r[f"mean_inward_change_at_{lam}"]) if comparable else "-"
                  for lam in ("0.6", "1")]
+        g = records[r["case"]].get("ground") or {}
+        settled = (f"{g['steps'] * g['dt_s']:.1f} ({g['unbalanced_ratio']:.1e})"
+                   if g.get("steps") and g.get("dt_s") else "-")
         rows.append(f"{r['step_safety']:g} | {r['ground_safety']:g} | {kinds[r['case']]} | "
-                    f"{1e3 * r['dt_s']:.3f} | " + " | ".join(cells) + f" | {' / '.join(means)} | "
-                    f"{r['wall_s']:.0f} | {r['git_revision']} |")
+                    f"{settled} | {1e3 * r['dt_s']:.3f} | " + " | ".join(cells)
+                    + f" | {' / '.join(means)} | {r['wall_s']:.0f} | {r['git_revision']} |")
     note = (f"\n\n(-): a {'reloaded' if reference == 'built' else 'built'} ground against the "
             f"{reference} reference: not comparable." if len(set(kinds.values())) > 1 else "")
-    return _table("step (of the stable step) | ground built at | ground | dt (ms) | crown at "
-                  "lambda 0.6 (mm, vs 0.5 / 0.5) | at 0.9 | at 1 | perimeter mean at 0.6 / 1 | "
+    return _table("step (of the stable step) | ground built at | ground | ground settled: "
+                  "steps x its dt (s) (unbalanced-force ratio) | dt (ms) | crown at lambda 0.1 "
+                  "(mm, vs 0.5 / 0.5) | at 0.6 | at 0.9 | at 1 | perimeter mean at 0.6 / 1 | "
                   "wall time (s) | revision", [x.rstrip(" |") for x in rows]) + note
 
 

@@ -77,6 +77,17 @@ should not feel (x1/4 and x4 measurably reach it, so they are the mass scaling's
 SEED_MARKERS = {1: "o", 2: "s", 3: "^"}
 
 
+def noise_roles(study: str, seed: int, bolt_model: str, ground: str,
+                bolt_mass_factor: float) -> tuple:
+    """(mass_scaling_run, floor_run) of a case: a bolt-mass run of seed 1 with the rigid
+    bolt on a built ground is the mass scaling's; of those, the ones of FLOOR_MASS_FACTORS
+    are the noise floor (what one case resolves)."""
+    mass_scaling = (study == NOISE_TABLE and seed == 1 and bolt_model == "rigid"
+                    and ground == "built")
+    floor = mass_scaling and any(abs(bolt_mass_factor - f) < 1e-9 for f in FLOOR_MASS_FACTORS)
+    return bool(mass_scaling), bool(floor)
+
+
 def ground_kind(data: dict) -> str:
     """'built' when the case's ground was built in memory for its run, in its own process
     or in the parent it was forked from (studies/tunnel/shared_ground.py; the same ground,
@@ -122,11 +133,8 @@ def readings() -> pd.DataFrame:
                 continue
             rec = reading(name, r, data, refs.get((ground_kind(data), reference_key(r))))
             rec["value"] = float(r[column])
-            rec["mass_scaling_run"] = bool(
-                name == NOISE_TABLE and rec["seed"] == 1 and rec["bolt_model"] == "rigid"
-                and rec["ground"] == "built")
-            rec["floor_run"] = rec["mass_scaling_run"] and any(
-                abs(rec["value"] - f) < 1e-9 for f in FLOOR_MASS_FACTORS)
+            rec["mass_scaling_run"], rec["floor_run"] = noise_roles(
+                name, rec["seed"], rec["bolt_model"], rec["ground"], rec["value"])
             records.append(rec)
     return pd.DataFrame(records)
 

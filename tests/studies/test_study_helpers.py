@@ -255,3 +255,23 @@ def test_lab_sensitivity_rerun_flag_is_not_read_as_a_test(lab_sensitivity):
 def test_lab_sensitivity_unknown_test_or_option_stops_before_any_run(lab_sensitivity, argv):
     with pytest.raises(SystemExit, match="unknown"):
         lab_sensitivity.run_arguments(argv)
+
+
+@pytest.fixture(scope="module")
+def trend_report(load_study):
+    return load_study("studies/tunnel/trend_report.py")
+
+
+@pytest.mark.parametrize("case, roles", [
+    (("bolt_mass", 1, "rigid", "built", 1.01), (True, True)),
+    (("bolt_mass", 1, "rigid", "built", 1.0), (True, True)),
+    # x1/4 and x4 reach the crown: the mass scaling's range, never the floor
+    (("bolt_mass", 1, "rigid", "built", 4.0), (True, False)),
+    (("bolt_mass", 1, "rigid", "built", 0.25), (True, False)),
+    (("bolt_mass", 1, "rigid", "reloaded", 0.99), (False, False)),
+    (("bolt_mass", 2, "rigid", "built", 0.99), (False, False)),
+    (("bolt_mass", 1, "bonded", "built", 0.99), (False, False)),
+    (("length", 1, "rigid", "built", 1.0), (False, False)),
+])
+def test_trend_noise_floor_is_the_one_percent_mass_runs_of_seed_1(trend_report, case, roles):
+    assert trend_report.noise_roles(*case) == roles
