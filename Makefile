@@ -58,6 +58,7 @@ help:
 	@echo "make tunnel-step-profile  what one tunnel step costs, engine by engine (a benchmark: run it alone)"
 	@echo "make tunnel-timestep-probe  the reduced tunnel at safety 0.25-0.95: is the step small enough, could it be larger? (results/tunnel/timestep_probe.csv)"
 	@echo "make tunnel-step-ground-probe  the basic case at one step on the ground built at the other: the step or the ground? (results/tunnel/step_ground_probe.csv)"
+	@echo "make tunnel-settle-time-probe  the basic case and its unsupported pair at 0.25 of the stable step, every step-counted criterion scaled to the same simulated time: does the step still move the crown? (results/tunnel/settle_time_probe.csv)"
 	@echo "make tunnel-ground-settling-probe  the basic case on its ground cycled 5,000 steps more: has it settled enough? (results/tunnel/ground_settling_probe.csv)"
 	@echo "make tunnel-save-reload-probe  CPM contact state before and after O.save/O.load on the reduced ground: why the ground is built per case (results/tunnel/save_reload_probe.csv)"
 	@echo "make tunnel-reduced-collapse-probe  the reduced tunnel unsupported and bolted at seeds 1-3: does its crown hold at full release? (results/tunnel/reduced_collapse_probe.csv)"

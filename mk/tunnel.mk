@@ -64,6 +64,23 @@ results/tunnel/step_ground_probe.csv: $(SGP_DIR)/step0.25_ground0.5_$(SGP_NAME)_
         $(SGP_DIR)/step0.5_ground0.25_$(SGP_NAME)_s1.json
 	$(YADE) -n -j1 -x studies/tunnel/step_ground_probe.py collect
 
+# Does a ground settled for the same simulated time remove the step's effect? The basic
+# case and its unsupported pair at 0.25 of the stable step with every criterion that
+# counts steps scaled to the study step's time (timestep.table's 0.25 rows and
+# support.table's seed-1 rows must have run: make tunnel).
+STP_DIR := results/tunnel/settle_time_probe
+.PHONY: tunnel-settle-time-probe
+tunnel-settle-time-probe: results/tunnel/settle_time_probe.csv
+$(STP_DIR)/settle_in_time_$(SGP_NAME)_ts0.25_s1.json: $(STALE_GATE) studies/tunnel/settle_time_probe.py \
+        data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/settle_time_probe.py run bolts)
+$(STP_DIR)/settle_in_time_none_ob86_lam0.3_ts0.25_s1.json: $(STALE_GATE) studies/tunnel/settle_time_probe.py \
+        data/materials/tunnel_rock.json $(PKG_SOURCES) | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/tunnel/settle_time_probe.py run none)
+results/tunnel/settle_time_probe.csv: $(STP_DIR)/settle_in_time_$(SGP_NAME)_ts0.25_s1.json \
+        $(STP_DIR)/settle_in_time_none_ob86_lam0.3_ts0.25_s1.json
+	$(YADE) -n -j1 -x studies/tunnel/settle_time_probe.py collect
+
 # Has the study's ground settled enough? The basic case on its own ground cycled 5,000
 # steps more before the excavation.
 .PHONY: tunnel-ground-settling-probe

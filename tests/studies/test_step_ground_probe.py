@@ -46,3 +46,35 @@ def test_the_settling_probe_refuses_no_extra_settling(load_study):
     assert settling.basic_row()["timestep_safety"] == study.OPTIONAL_COLUMNS["timestep_safety"]
     with pytest.raises(ValueError, match="EXTRA_STEPS must be a positive number of steps"):
         settling.run(0)
+
+
+@pytest.fixture(scope="module")
+def settle_probe(load_study):
+    return load_study("studies/tunnel/settle_time_probe.py")
+
+
+def test_the_settle_time_probe_scales_each_step_counted_criterion_to_the_same_time(settle_probe):
+    """At 0.25 of the stable step each criterion that counts steps runs twice the steps,
+    so steps x safety (the simulated time in units of the stable limit) is the study's;
+    the final settling (already in time) and everything else is the case's own."""
+    for support in ("bolts", "none"):
+        row = settle_probe.basic_row(support, settle_probe.PROBE_SAFETY)
+        study_row = settle_probe.basic_row(support, settle_probe.STUDY_SAFETY)
+        assert {k: v for k, v in row.items() if k not in ("study", "timestep_safety")} == \
+            {k: v for k, v in study_row.items() if k not in ("study", "timestep_safety")}
+        base = study.case_from_row(row).control
+        scaled = settle_probe.criteria_in_time(
+            base, settle_probe.STUDY_SAFETY / settle_probe.PROBE_SAFETY)
+        for name in ("geostatic", "stage_equilibrium"):
+            old, new = getattr(base, name), getattr(scaled, name)
+            for field in ("check_every_steps", "min_steps", "max_steps"):
+                assert getattr(new, field) * settle_probe.PROBE_SAFETY == \
+                    getattr(old, field) * settle_probe.STUDY_SAFETY
+            assert new.max_unbalanced_ratio == old.max_unbalanced_ratio
+        assert scaled.final_equilibrium == base.final_equilibrium
+        assert scaled.timestep_safety == settle_probe.PROBE_SAFETY
+
+
+def test_the_settle_time_probe_refuses_an_unknown_support(settle_probe):
+    with pytest.raises(ValueError, match="SUPPORT must be bolts or none"):
+        settle_probe.run("cable")
