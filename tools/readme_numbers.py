@@ -1530,6 +1530,30 @@ def step_ground_probe() -> str:
                   "wall time (s) | revision", [x.rstrip(" |") for x in rows]) + note
 
 
+def settle_time_probe() -> str:
+    """The basic case and its unsupported pair (seed 1) at 0.25 of the stable step with
+    every step-counted criterion scaled to the study step's simulated time, beside the
+    study's case (0.5) and the 0.25 case whose criteria count steps
+    (results/tunnel/settle_time_probe.csv, studies/tunnel/settle_time_probe.py)."""
+    t = pd.read_csv(REPO / "results" / "tunnel" / "settle_time_probe.csv")
+    rows = []
+    for _, r in t.iterrows():
+        cells = [f"{1e3 * r[f'crown_inward_at_{lam}_m']:.0f} "
+                 f"({_pct(r[f'crown_inward_change_at_{lam}'])})"
+                 for lam in ("0.1", "0.3", "0.6", "0.9", "1")]
+        rows.append(f"{'unsupported' if r['support'] == 'none' else 'bolted'} | "
+                    f"{r['step_safety']:g} | {r['criteria']} | "
+                    f"{r['ground_settled_s']:.1f} ({r['ground_unbalanced_ratio']:.1e}, "
+                    f"{r['ground_sigma_v_mid_over_rho_g_h']:.3f}) | " + " | ".join(cells)
+                    + f" | {_pct(r['mean_inward_change_at_0.6'])} / "
+                    f"{_pct(r['mean_inward_change_at_1'])} | {r['wall_s']:.0f} | "
+                    f"{r['git_revision']}")
+    return _table("case | step (of the stable step) | criteria | ground settled (s; "
+                  "unbalanced-force ratio, sigma_v / rho g h at mid-depth) | crown at lambda "
+                  "0.1 (mm, vs the study's step) | at 0.3 | at 0.6 | at 0.9 | at 1 | perimeter "
+                  "mean at 0.6 / 1 | wall time (s) | revision", rows)
+
+
 def tunnel_rerun() -> str:
     """Each tunnel case rerun since the snapshot (results/tunnel/before_rerun.csv, made by
     tools/snapshot_cases.py before the rerun) against its predecessor: the same row of
@@ -1707,7 +1731,8 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
           "specimen_size": specimen_size,
           "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
-          "step_ground_probe": step_ground_probe, "tunnel_built_ground": tunnel_built_ground,
+          "step_ground_probe": step_ground_probe, "settle_time_probe": settle_time_probe,
+          "tunnel_built_ground": tunnel_built_ground,
           "tunnel_built_cases": tunnel_built_cases,
           "tunnel_final_states": tunnel_final_states,
           "tunnel_bolt_model_choice": tunnel_bolt_model_choice,
