@@ -63,3 +63,27 @@ def test_final_states_count_each_case_once_by_support():
                                                     lambda d: d["wall"])
     assert groups["bolts"] == ([("basic_s1", 0.7)], [("L6_s1", 5.0)])
     assert groups["none"] == ([], [("none_s1", 18.0)])
+
+
+def test_settle_time_probe_table_reads_each_run_against_the_study_step(tmp_path, monkeypatch):
+    """One row per run of results/tunnel/settle_time_probe.csv, the crown in mm with its
+    change against the study's step, the ground's settling time with its ratio and stress."""
+    row = {"support": "bolts", "step_safety": 0.25, "criteria": "criteria in time",
+           "case": "c", "dt_s": 5e-4, "git_revision": "abc1234", "ground_steps": 18000,
+           "ground_settled_s": 11.46, "ground_unbalanced_ratio": 9.7e-5,
+           "ground_sigma_v_mid_over_rho_g_h": 0.995, "ground_K0_mid_depth": 0.34,
+           "wall_s": 2847.4}
+    for lam in ("0.1", "0.3", "0.6", "0.9", "1"):
+        row.update({f"crown_inward_at_{lam}_m": 0.2, f"crown_inward_change_at_{lam}": -0.03,
+                    f"mean_inward_at_{lam}_m": 0.1, f"mean_inward_change_at_{lam}": 0.177})
+    out = tmp_path / "results" / "tunnel"
+    out.mkdir(parents=True)
+    pd.DataFrame([row, dict(row, support="none", criteria="study", step_safety=0.5)]).to_csv(
+        out / "settle_time_probe.csv", index=False)
+    monkeypatch.setattr(readme_numbers, "REPO", tmp_path)
+    lines = readme_numbers.settle_time_probe().splitlines()
+    assert len(lines) == 4                          # header, rule, two runs
+    assert lines[2].startswith("| bolted | 0.25 | criteria in time | 11.5 (9.7e-05, 0.995) | "
+                               "200 (-3.0%) |")
+    assert "+17.7% / +17.7% | 2847 | abc1234 |" in lines[2]
+    assert lines[3].startswith("| unsupported | 0.5 | study |")
