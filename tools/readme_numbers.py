@@ -764,10 +764,28 @@ def tunnel_final_budget() -> str:
 
 
 def tunnel_grounds() -> str:
+    """Each seed's geostatic ground: particles and K0 (summary.csv), and how long stage 1
+    ran in the stored cases at the study's step (their ground records: the steps of the
+    ramp and settling, times the step; every distinct value, so a ground that stopped at
+    another count would show)."""
+    import json
+    from yade_scripts.tunnel.parameters import StageControl
+    study_safety = StageControl().timestep_safety
+    settled = {}
+    for path in sorted((REPO / "results/tunnel/cases").glob("*.json")):
+        d = json.loads(path.read_text())
+        g = d.get("ground") or {}
+        if (g.get("hydrostatic_stress_Pa") is not None or not g.get("steps") or not g.get("dt_s")
+                or float(d["row"].get("timestep_safety", study_safety)) != study_safety):
+            continue
+        settled.setdefault(int(d["row"]["seed"]), set()).add(
+            (int(g["steps"]), round(g["steps"] * g["dt_s"], 1)))
     s = pd.read_csv(REPO / "results/tunnel/summary.csv").drop_duplicates("seed")
-    lines = ["| seed | rock particles after the excavation | K0 = sigma_h / sigma_v at mid-depth |", "|---|---|---|"]
+    lines = ["| seed | rock particles after the excavation | K0 = sigma_h / sigma_v at mid-depth "
+             "| stage 1 at the study's step: steps (s), every stored case |", "|---|---|---|---|"]
     for r in s.sort_values("seed").itertuples():
-        lines.append(f"| {r.seed} | {r.particles} | {r.K0_mid_depth:.3f} |")
+        runs = ", ".join(f"{n} ({t:.1f})" for n, t in sorted(settled.get(int(r.seed), ())))
+        lines.append(f"| {r.seed} | {r.particles} | {r.K0_mid_depth:.3f} | {runs or '-'} |")
     return "\n".join(lines)
 
 
