@@ -96,3 +96,17 @@ $(AB_DIR)/shear_%.json: $(STALE_GATE) studies/lab/correction_ablation.py $(LAB_D
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/correction_ablation.py run shear $*)
 results/lab/correction_ablation.csv: $(foreach t,pullout shear,$(foreach v,$(AB_VARIANTS),$(AB_DIR)/$(t)_$(v).json))
 	$(YADE) -n -j1 -x studies/lab/correction_ablation.py collect
+
+# Do the lab tests' cracks depend on the concrete's tensile strength? Three cases on each
+# concrete and on its variant with the tensile strength halved (issue 13 item 4).
+TP_DIR := results/lab/tension_probe
+TP_RUNS := $(foreach c,pullout_psi10 pullout_fitted shear_fitted,$(foreach m,calibrated tension_half,$(TP_DIR)/$(c)_$(m).json))
+.PHONY: lab-tension-probe
+lab-tension-probe: $(TP_DIR)/summary.csv
+data/materials/concrete_pullout_tension_half.json data/materials/concrete_shear_tension_half.json &: studies/lab/tension_probe.py studies/rock/tension_ratio.py $(LAB_DATA)
+	$(YADE) -n -j1 -x studies/lab/tension_probe.py derive
+$(TP_DIR)/%.json: $(STALE_GATE) studies/lab/tension_probe.py $(LAB_DATA) data/materials/concrete_pullout_tension_half.json \
+        data/materials/concrete_shear_tension_half.json data/fitted/shear.json $(TF_DIR)/fitted.json | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/tension_probe.py run $*)
+$(TP_DIR)/summary.csv: $(TP_RUNS)
+	$(YADE) -n -j1 -x studies/lab/tension_probe.py collect
