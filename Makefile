@@ -76,6 +76,7 @@ help:
 	@echo "make table1-mechanisms  pull-out with Table 1's interface, inclusion and dilatancy (issue 13)"
 	@echo "make table1-shear  direct shear with Table 1's bolt bonds breaking on force, or on force and moment (parallel bonds; issue 13)"
 	@echo "make lab-tension-probe  the psi = 10 deg and fitted pull-outs and the fitted shear on each concrete and on its variant with the tensile strength halved: do the cracks depend on it? (results/lab/tension_probe/)"
+	@echo "make table1-shear-trends  the direct shear's sensitivity (figure 9) with the bolt bonds breaking as parallel bonds, beside the force rule's (results/shear/table1_mechanisms/sensitivity.*)"
 	@echo "make table1-deviation  where the lab cases depart from Table 1, each with its measured reason (results/lab/table1_deviation.csv)"
 	@echo "make methods      the five bolt methods: back analysis each, pull-out at 3 resolutions x 3 seeds, stability map, tunnel case, recapture check (results/methods/)"
 	@echo "make methods-recapture-check  the PIM pull-out at d and d/1.5 without surplus force recapture"

@@ -110,3 +110,15 @@ $(TP_DIR)/%.json: $(STALE_GATE) studies/lab/tension_probe.py $(LAB_DATA) data/ma
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/tension_probe.py run $*)
 $(TP_DIR)/summary.csv: $(TP_RUNS)
 	$(YADE) -n -j1 -x studies/lab/tension_probe.py collect
+
+# The shear's sensitivity again with the bolt bonds breaking as parallel bonds (issue 13
+# item 8: the paper's figure 9 on the new rule); stale rows are removed, then rerun.
+TST_DIR := $(TS_DIR)/trends
+.PHONY: table1-shear-trends
+table1-shear-trends: $(TS_DIR)/sensitivity.csv
+$(TS_DIR)/sensitivity.csv: $(TS_DIR)/fitted_moment.json studies/lab/table1_shear_trends.py \
+        studies/lab/shear_sensitivity.table results/shear/sensitivity.csv $(PKG_SOURCES) | engines
+	@for f in $(wildcard $(TST_DIR)/*.json); do $(PY) tools/stale.py $$f || rm -f $$f; done
+	yade-batch -j2 --job-threads=1 --log '$(TST_DIR)/batch.@.log' \
+	    studies/lab/shear_sensitivity.table studies/lab/table1_shear_trends.py
+	$(YADE) -n -j1 -x studies/lab/table1_shear_trends.py collect
