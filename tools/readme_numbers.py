@@ -1730,6 +1730,45 @@ def result_status() -> str:
             + f"\n\n{up} of {total} result files up to date.")
 
 
+def lab_tension_probe() -> str:
+    """Each lab case on its calibrated concrete and on the variant with the tensile strength
+    about halved (results/lab/tension_probe/summary.csv, studies/lab/tension_probe.py)."""
+    t = pd.read_csv(REPO / "results" / "lab" / "tension_probe" / "summary.csv")
+    rows = []
+    for _, r in t.iterrows():
+        change = r.get("peak_vs_calibrated")
+        off = r["off_interface_cracks"]
+        rows.append(f"{r['case']} | {r['material']} | {r['peak_kN_per_m']:.1f} | "
+                    f"{'-' if pd.isna(change) else _pct(change)} | {r['disp_at_peak_mm']:.2f} | "
+                    f"{r['failure_mode']} | {int(r['cracks'])} ({int(r['tensile_cracks'])}) | "
+                    f"{'-' if pd.isna(off) else int(off)} | {r['revision'][:7]}")
+    return _table("case | concrete | peak (kN/m) | vs calibrated | at (mm) | failure | cracks "
+                  "(tensile) | off the interface | revision", rows)
+
+
+def shear_trends_moment() -> str:
+    """The shear's sensitivity on the parallel-bond rule beside the force rule's runs at the
+    same values (results/shear/table1_mechanisms/sensitivity.csv, results/shear/
+    sensitivity.csv; studies/lab/table1_shear_trends.py)."""
+    t = pd.read_csv(REPO / "results" / "shear" / "table1_mechanisms" / "sensitivity.csv")
+    force = pd.read_csv(REPO / "results" / "shear" / "sensitivity.csv")
+    rows = []
+    for _, r in t[~t.base].iterrows():
+        f = force[(force.parameter == r["parameter"])
+                  & np.isclose(force.value, r["value"], rtol=1e-9)]
+        fp = f"{f.peak_kN_per_m.iloc[0]:.1f}" if len(f) else "-"
+        rows.append(f"{r['parameter']} | {r['value']:.4g} | {r['peak_kN_per_m']:.1f} | {fp} | "
+                    f"{r['disp_at_peak_mm']:.2f} | {r['failure_mode']} | "
+                    f"{r['first_break_mode'] if isinstance(r['first_break_mode'], str) else '-'} | "
+                    f"{int(r['cracks'])} | {r['revision'][:7]}")
+    b = t[t.base].iloc[0]
+    rows.append(f"fitted case (every parameter as fitted) | - | {b['peak_kN_per_m']:.1f} | - | "
+                f"{b['disp_at_peak_mm']:.2f} | {b['failure_mode']} | {b['first_break_mode']} | "
+                f"{int(b['cracks'])} | {b['revision'][:7]}")
+    return _table("parameter | value | peak, parallel bond (kN/m) | peak, force rule (kN/m) | "
+                  "at (mm) | failure | first bolt bond broken by | cracks | revision", rows)
+
+
 BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel": tunnel,
           "tunnel_means": tunnel_means, "tunnel_cost": tunnel_cost,
           "tunnel_shared_runs": tunnel_shared_runs, "tunnel_final_budget": tunnel_final_budget,
@@ -1747,6 +1786,7 @@ BLOCKS = {"calibration": calibration, "envelope": envelope, "grc": grc, "tunnel"
           "ablation": ablation, "shear_lag": shear_lag,
           "interface_boundary": interface_boundary, "rate_checks": rate_checks, "seed_spread": seed_spread,
           "tension_ratio": tension_ratio, "lab_ablation": lab_ablation,
+          "lab_tension_probe": lab_tension_probe, "shear_trends_moment": shear_trends_moment,
           "specimen_size": specimen_size,
           "ductility_probe": ductility_probe, "timestep_probe": timestep_probe,
           "step_ground_probe": step_ground_probe, "settle_time_probe": settle_time_probe,
