@@ -1736,6 +1736,10 @@ def lab_tension_probe() -> str:
     t = pd.read_csv(REPO / "results" / "lab" / "tension_probe" / "summary.csv")
     rows = []
     for _, r in t.iterrows():
+        if str(r["failure_mode"]).startswith("runaway"):
+            rows.append(f"{r['case']} | {r['concrete']} | - | - | - | {r['failure_mode']} | - | "
+                        f"- | {r['revision'][:7]}")
+            continue
         change = r.get("peak_vs_calibrated")
         off = r["off_interface_cracks"]
         rows.append(f"{r['case']} | {r['material']} | {r['peak_kN_per_m']:.1f} | "

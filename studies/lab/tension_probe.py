@@ -106,10 +106,42 @@ def split_label(label: str) -> tuple:
                      f"{MATERIALS}, got {label!r}")
 
 
+def runaway_record(case, label: str, error) -> dict:
+    """What the scene holds when the kinetic-energy guard stopped a run: the step, the
+    guard's reason, and the fastest bodies (where they are against the bolt, how fast)."""
+    from yade import O
+    from yade_scripts.common.provenance import provenance
+    bodies = []
+    for b in O.bodies:
+        if b is None or b.shape is None or not hasattr(b.shape, "radius"):
+            continue
+        v = b.state.vel
+        bodies.append((float(v.norm()), b.id, float(b.state.pos[0]), float(b.state.pos[1]),
+                       float(0.5 * b.state.mass * v.squaredNorm())))
+    bodies.sort(reverse=True)
+    axis_x = 0.5 * case.width_m if hasattr(case, "width_m") else float("nan")
+    fastest = [{"id": i, "speed_m_per_s": sp, "x_m": x, "y_m": y,
+                "distance_from_bolt_axis_m": abs(x - axis_x), "kinetic_energy_J": ke}
+               for sp, i, x, y, ke in bodies[:20]]
+    return {"name": label, "runaway": str(error), "step": int(O.iter),
+            "time_s": float(O.time), "kinetic_energy_J": float(sum(b[4] for b in bodies)),
+            "kinetic_energy_of_the_20_fastest_J": float(sum(b[4] for b in bodies[:20])),
+            "fastest": fastest,
+            **provenance(cases.case_parameters(case), seed=getattr(case, "seed", None))}
+
+
 def run(label: str):
+    """Run one probe case and store it; a run the kinetic-energy guard stops is stored as
+    <label>_runaway.json (what the scene held then) and the error raised again."""
+    from yade_scripts.common.atomic_write import write_json
+    from yade_scripts.common.guards import RunawayError
     name, material = split_label(label)
     case = probe_case(name, material)
-    result = cases.run(case)
+    try:
+        result = cases.run(case)
+    except RunawayError as error:
+        write_json(OUT / f"{label}_runaway.json", runaway_record(case, label, error))
+        raise
     cases.save_run(OUT, label, case, result, {"case": name, "concrete": material},
                    with_cracks=True)
     print(label, cases.measured(result), result.failure_mode, flush=True)
@@ -120,6 +152,13 @@ def collect():
     for name in CASES:
         for material in MATERIALS:
             path = OUT / f"{name}_{material}.json"
+            runaway = OUT / f"{name}_{material}_runaway.json"
+            if not path.exists() and runaway.exists():
+                r = json.loads(runaway.read_text())
+                rows.append({"case": name, "concrete": material, "failure_mode":
+                             f"runaway at step {r['step']}: {r['runaway']}",
+                             "steps": r["step"], "revision": r["git_revision"][:12]})
+                continue
             if not path.exists():
                 continue
             d = json.loads(path.read_text())
