@@ -100,7 +100,11 @@ results/lab/correction_ablation.csv: $(foreach t,pullout shear,$(foreach v,$(AB_
 # Do the lab tests' cracks depend on the concrete's tensile strength? Three cases on each
 # concrete and on its variant with the tensile strength halved (issue 13 item 4).
 TP_DIR := results/lab/tension_probe
-TP_RUNS := $(foreach c,pullout_psi10 pullout_fitted shear_fitted,$(foreach m,calibrated tension_half,$(TP_DIR)/$(c)_$(m).json))
+# The psi = 10 deg pull-out on the weak concrete ends at the kinetic-energy guard: its stored
+# outcome is the guard's record (<run>_runaway.json), and the run's exit status is not 0.
+TP_RUNAWAY := pullout_psi10_tension_half
+TP_RUNS := $(filter-out $(TP_DIR)/$(TP_RUNAWAY).json,$(foreach c,pullout_psi10 pullout_fitted shear_fitted,$(foreach m,calibrated tension_half,$(TP_DIR)/$(c)_$(m).json))) \
+           $(TP_DIR)/$(TP_RUNAWAY)_runaway.json
 .PHONY: lab-tension-probe
 lab-tension-probe: $(TP_DIR)/summary.csv
 data/materials/concrete_pullout_tension_half.json data/materials/concrete_shear_tension_half.json &: studies/lab/tension_probe.py studies/rock/tension_ratio.py $(LAB_DATA)
@@ -108,6 +112,9 @@ data/materials/concrete_pullout_tension_half.json data/materials/concrete_shear_
 $(TP_DIR)/%.json: $(STALE_GATE) studies/lab/tension_probe.py $(LAB_DATA) data/materials/concrete_pullout_tension_half.json \
         data/materials/concrete_shear_tension_half.json data/fitted/shear.json $(TF_DIR)/fitted.json | engines
 	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/tension_probe.py run $*)
+$(TP_DIR)/$(TP_RUNAWAY)_runaway.json: $(STALE_GATE) studies/lab/tension_probe.py $(LAB_DATA) \
+        data/materials/concrete_pullout_tension_half.json | engines
+	$(call if-stale,$@,$(YADE) -n -j1 -x studies/lab/tension_probe.py run $(TP_RUNAWAY) || test -f $@)
 $(TP_DIR)/summary.csv: $(TP_RUNS)
 	$(YADE) -n -j1 -x studies/lab/tension_probe.py collect
 

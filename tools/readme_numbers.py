@@ -1742,7 +1742,7 @@ def lab_tension_probe() -> str:
             continue
         change = r.get("peak_vs_calibrated")
         off = r["off_interface_cracks"]
-        rows.append(f"{r['case']} | {r['material']} | {r['peak_kN_per_m']:.1f} | "
+        rows.append(f"{r['case']} | {r['concrete']} | {r['peak_kN_per_m']:.1f} | "
                     f"{'-' if pd.isna(change) else _pct(change)} | {r['disp_at_peak_mm']:.2f} | "
                     f"{r['failure_mode']} | {int(r['cracks'])} ({int(r['tensile_cracks'])}) | "
                     f"{'-' if pd.isna(off) else int(off)} | {r['revision'][:7]}")
